@@ -1,0 +1,355 @@
+//! `gggv`: g-g-g-v diagrams from the command line.
+
+mod bench;
+mod cpu;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use clap::{Args, Parser, Subcommand};
+use gggv::export::{self, Summary};
+use gggv::maneuver::{Procedure, RunResult, Target, TimeSeries};
+use gggv::setup::{ModelKind, Range, Setup};
+use gggv::sweep::{self, Hooks};
+
+/// g-g-g-v diagrams by quasi-steady-state black-box simulation.
+///
+/// For each (g̃, v, a_x) a vehicle model is held at speed v by a PID while virtual external
+/// forces emulate a_x and g̃; a steering ramp then finds the largest open-loop-stable a_y.
+#[derive(Parser)]
+#[command(name = "gggv", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a whole grid and write DIR/gggv.csv and DIR/gggv.json.
+    Sweep(SweepArgs),
+    /// Run one (g̃, v, a_x) and write its time series to DIR/timeseries.csv.
+    Run(RunArgs),
+    /// Measure µs per model step and the CPU time of the default validation sweep.
+    Bench(BenchArgs),
+}
+
+/// Options shared by `sweep` and `run`.
+#[derive(Args)]
+struct Common {
+    /// Vehicle model: validation (the force-constrained model with the analytic circle).
+    /// Optional with --config.
+    #[arg(long, value_name = "NAME")]
+    model: Option<String>,
+    /// Integration step [s]. Default per model: 0.004 for validation.
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    dt: Option<String>,
+    /// Settings file: TOML with the keys of gggv.json's "setup", or the gggv.json of an
+    /// earlier run (from the CLI or the web page) to reproduce it. Flags override it.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// Manoeuvre constants: gggv (default; tighter settle test, ramp from the step-test
+    /// angle) or reference (the paper's reference implementation's constants).
+    #[arg(long, value_name = "NAME")]
+    procedure: Option<String>,
+    /// Override one setting by its key in gggv.json's "setup", e.g.
+    /// --set validation.mass_kg=900 or --set maneuver.target_ay_rate_mps3=0.5. Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Output directory (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Speeds v [m/s] as min:max:count, or one value. Default 30:50:3.
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    v: Option<String>,
+    /// Total vertical acceleration g̃ [m/s²] (9.81 = flat road) as min:max:count, or one
+    /// value. Default 10:12:2.
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    gz: Option<String>,
+    /// Longitudinal accelerations a_x [m/s²] as min:max:count, or one value; 0 is inserted
+    /// before the first positive value unless --no-insert-zero. Default -30:20:50.
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    ax: Option<String>,
+    /// Do not insert a_x = 0 into the a_x values.
+    #[arg(long)]
+    no_insert_zero: bool,
+    /// Worker threads (default: all cores). The result does not depend on it.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Speed v [m/s].
+    #[arg(long, value_name = "MPS", allow_hyphen_values = true)]
+    v: String,
+    /// Total vertical acceleration g̃ [m/s²] (9.81 = flat road).
+    #[arg(
+        long,
+        value_name = "MPS2",
+        allow_hyphen_values = true,
+        default_value = "9.81"
+    )]
+    gz: String,
+    /// Longitudinal acceleration a_x [m/s²].
+    #[arg(
+        long,
+        value_name = "MPS2",
+        allow_hyphen_values = true,
+        default_value = "0"
+    )]
+    ax: String,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Print one JSON object and nothing else on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Sweep(a) => cmd_sweep(a),
+        Command::Run(a) => cmd_run(a),
+        Command::Bench(a) => bench::run(a.json),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Builds the setup from --config, --model, --procedure, --dt and --set.
+fn load_setup(c: &Common) -> Result<Setup, String> {
+    let procedure = c
+        .procedure
+        .as_deref()
+        .map(str::parse::<Procedure>)
+        .transpose()
+        .map_err(err)?;
+    if let Some(m) = &c.model {
+        ModelKind::parse(m).map_err(err)?;
+    }
+    let (text, source) = match &c.config {
+        Some(path) => (
+            std::fs::read_to_string(path)
+                .map_err(|e| format!("cannot read --config {}: {e}", path.display()))?,
+            path.display().to_string(),
+        ),
+        None => ("{}".to_string(), "the defaults".to_string()),
+    };
+    let mut setup = Setup::from_text(&text, &source, c.model.as_deref(), procedure).map_err(err)?;
+    if let Some(dt) = &c.dt {
+        setup.maneuver.dt_s = parse_number("--dt", dt)?;
+    }
+    if !c.sets.is_empty() {
+        setup = apply_sets(setup, &c.sets)?;
+    }
+    Ok(setup)
+}
+
+/// Applies `--set key=value` overrides by their dotted key in the setup.
+fn apply_sets(setup: Setup, sets: &[String]) -> Result<Setup, String> {
+    let mut value = serde_json::to_value(&setup).map_err(err)?;
+    for s in sets {
+        let (key, raw) = s
+            .split_once('=')
+            .ok_or_else(|| format!("invalid --set '{s}': expected KEY=VALUE"))?;
+        let mut slot = &mut value;
+        for part in key.split('.') {
+            slot = slot
+                .get_mut(part)
+                .ok_or_else(|| format!("invalid --set '{s}': there is no setting '{key}'"))?;
+        }
+        let parsed = serde_json::from_str::<serde_json::Value>(raw)
+            .unwrap_or_else(|_| serde_json::Value::String(raw.to_string()));
+        if slot.is_object() || std::mem::discriminant(slot) != std::mem::discriminant(&parsed) {
+            return Err(format!(
+                "invalid --set '{s}': '{key}' takes a value like {slot}"
+            ));
+        }
+        *slot = parsed;
+    }
+    serde_json::from_value(value).map_err(|e| format!("invalid --set: {e}"))
+}
+
+fn parse_number(name: &str, text: &str) -> Result<f64, String> {
+    let x: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("invalid {name} = {text}: expected a number"))?;
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(format!("invalid {name} = {text}: must be a finite number"))
+    }
+}
+
+fn err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+fn prepare_out(dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create --out {}: {e}", dir.display()))
+}
+
+fn write(dir: &Path, name: &str, contents: &str) -> Result<(), String> {
+    let path = dir.join(name);
+    std::fs::write(&path, contents).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
+    let mut setup = load_setup(&a.common)?;
+    for (flag, text, slot) in [
+        ("--v", &a.v, &mut setup.grid.v),
+        ("--gz", &a.gz, &mut setup.grid.gz),
+        ("--ax", &a.ax, &mut setup.grid.ax),
+    ] {
+        if let Some(text) = text {
+            *slot = Range::parse(flag, text).map_err(err)?;
+        }
+    }
+    if a.no_insert_zero {
+        setup.grid.insert_zero_ax = false;
+    }
+    if a.threads == Some(0) {
+        return Err("invalid --threads = 0: must be a whole number >= 1".into());
+    }
+    setup.validate().map_err(err)?;
+    prepare_out(&a.common.out)?;
+
+    let total = setup.grid.values().map_err(err)?.len();
+    let bar = indicatif::ProgressBar::new(total as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} runs  {elapsed} elapsed, ~{eta} left",
+        )
+        .expect("a valid template"),
+    );
+    let progress = |done: usize, _total: usize| bar.set_position(done as u64);
+    let cancel = AtomicBool::new(false);
+    let hooks = Hooks {
+        progress: Some(&progress),
+        cancel: Some(&cancel),
+        threads: a.threads,
+        ..Hooks::default()
+    };
+    let wall = Instant::now();
+    let cpu0 = cpu::process_seconds();
+    let result = sweep::run(&setup, &hooks).map_err(err)?;
+    let cpu_s = cpu::process_seconds() - cpu0;
+    bar.finish_and_clear();
+
+    write(&a.common.out, "gggv.csv", &export::to_csv(&result))?;
+    write(&a.common.out, "gggv.json", &export::to_json(&result))?;
+    let s = Summary::of(&result);
+    println!(
+        "{} runs: {} feasible ({} understeer, {} oversteer), {} infeasible, {} failed; {} steps; wall {:.3} s, CPU {:.3} s; wrote {}",
+        s.runs,
+        s.feasible(),
+        s.understeer,
+        s.oversteer,
+        s.infeasible,
+        s.failed,
+        s.steps,
+        wall.elapsed().as_secs_f64(),
+        cpu_s,
+        a.common.out.join("gggv.csv").display()
+    );
+    Ok(())
+}
+
+fn cmd_run(a: RunArgs) -> Result<(), String> {
+    let setup = load_setup(&a.common)?;
+    let target = Target {
+        gz_mps2: parse_number("--gz", &a.gz)?,
+        v_mps: parse_number("--v", &a.v)?,
+        ax_mps2: parse_number("--ax", &a.ax)?,
+    };
+    prepare_out(&a.common.out)?;
+    let (result, ts) = sweep::run_single(&setup, &target).map_err(err)?;
+    write(&a.common.out, "timeseries.csv", &timeseries_csv(&ts))?;
+    print_run(&result);
+    Ok(())
+}
+
+fn print_run(r: &RunResult) {
+    let t = &r.target;
+    let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| v.to_string());
+    println!(
+        "g̃ = {} m/s², v = {} m/s, a_x = {} m/s²: {} ({})",
+        t.gz_mps2,
+        t.v_mps,
+        t.ax_mps2,
+        r.status.as_str(),
+        r.stop_reason.as_str()
+    );
+    println!(
+        "  ay_max (a_y cosβ − a_x sinβ) = {} m/s²",
+        opt(r.ay_corr_mps2)
+    );
+    println!(
+        "  ay_body = {} m/s², a_y cosβ = {} m/s², β = {} rad",
+        opt(r.ay_body_mps2),
+        opt(r.ay_vf_mps2),
+        opt(r.beta_rad)
+    );
+    println!(
+        "  κ = {} m/s²/rad, δ̇ = {} rad/s",
+        opt(r.kappa_mps2_per_rad),
+        opt(r.delta_rate_radps)
+    );
+    println!("  {} steps, {} s simulated", r.steps, r.simulated_s);
+}
+
+/// The time series as CSV: one row per step, model signals last.
+fn timeseries_csv(ts: &TimeSeries) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from(
+        "t_s,phase,delta_rad,v_mps,ax_mps2,ay_mps2,yaw_rate_radps,beta_rad,torque_nm,ext_force_x_n,ext_force_z_n,yaw_err_radps,yaw_err_rate_radps2",
+    );
+    for n in &ts.signal_names {
+        s.push(',');
+        s.push_str(n);
+    }
+    s.push('\n');
+    let width = ts.signal_names.len();
+    for (i, x) in ts.samples.iter().enumerate() {
+        let _ = write!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            x.t_s,
+            x.phase.as_str(),
+            x.delta_rad,
+            x.v_mps,
+            x.ax_mps2,
+            x.ay_mps2,
+            x.yaw_rate_radps,
+            x.beta_rad,
+            x.torque_nm,
+            x.ext_force_x_n,
+            x.ext_force_z_n,
+            x.yaw_err_radps,
+            x.yaw_err_rate_radps2
+        );
+        for v in &ts.signals[i * width..(i + 1) * width] {
+            let _ = write!(s, ",{v}");
+        }
+        s.push('\n');
+    }
+    s
+}

@@ -1,0 +1,109 @@
+//! The result cube as files: `gggv.csv` (one row per run) and `gggv.json` (everything).
+
+use std::fmt::Write as _;
+
+use serde::{Deserialize, Serialize};
+
+use crate::sweep::SweepResult;
+
+/// The exact header of `gggv.csv`.
+pub const CSV_HEADER: &str =
+    "gz_mps2,v_mps,ax_mps2,ay_max_mps2,ay_body_mps2,beta_rad,kappa_mps2_per_rad,status,steps,simulated_s";
+
+/// Format tag and version of `gggv.json`.
+pub const JSON_FORMAT: &str = "gggv-result";
+/// Version of the `gggv.json` layout.
+pub const JSON_VERSION: u32 = 1;
+
+/// `gggv.csv`: one row per run in grid order. Numbers use Rust's shortest round-trip form,
+/// so they read back to the same f64; a missing value is an empty field.
+pub fn to_csv(result: &SweepResult) -> String {
+    let mut s = String::with_capacity(96 * (result.runs.len() + 1));
+    s.push_str(CSV_HEADER);
+    s.push('\n');
+    let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
+    for r in &result.runs {
+        let t = &r.target;
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{}",
+            t.gz_mps2,
+            t.v_mps,
+            t.ax_mps2,
+            opt(r.ay_corr_mps2),
+            opt(r.ay_body_mps2),
+            opt(r.beta_rad),
+            opt(r.kappa_mps2_per_rad),
+            r.status.as_str(),
+            r.steps,
+            r.simulated_s
+        );
+    }
+    s
+}
+
+/// Summary counts written into `gggv.json`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Number of runs.
+    pub runs: usize,
+    /// Runs that ended in understeer.
+    pub understeer: usize,
+    /// Runs that ended in oversteer.
+    pub oversteer: usize,
+    /// Runs whose target was infeasible.
+    pub infeasible: usize,
+    /// Runs that failed.
+    pub failed: usize,
+    /// Model steps in all runs.
+    pub steps: u64,
+}
+
+impl Summary {
+    /// Counts the statuses of a sweep.
+    pub fn of(result: &SweepResult) -> Self {
+        use crate::maneuver::Status;
+        let mut s = Summary {
+            runs: result.runs.len(),
+            ..Summary::default()
+        };
+        for r in &result.runs {
+            s.steps += r.steps;
+            match r.status {
+                Status::Understeer => s.understeer += 1,
+                Status::Oversteer => s.oversteer += 1,
+                Status::Infeasible => s.infeasible += 1,
+                Status::Failed => s.failed += 1,
+            }
+        }
+        s
+    }
+
+    /// Runs with a limit.
+    pub fn feasible(&self) -> usize {
+        self.understeer + self.oversteer
+    }
+}
+
+#[derive(Serialize)]
+struct JsonOut<'a> {
+    format: &'static str,
+    version: u32,
+    generator: String,
+    #[serde(flatten)]
+    result: &'a SweepResult,
+    summary: Summary,
+}
+
+/// `gggv.json`: the full result plus every setting needed to reproduce it
+/// (`gggv sweep --config gggv.json`).
+pub fn to_json(result: &SweepResult) -> String {
+    let out = JsonOut {
+        format: JSON_FORMAT,
+        version: JSON_VERSION,
+        generator: format!("gggv {}", env!("CARGO_PKG_VERSION")),
+        result,
+        summary: Summary::of(result),
+    };
+    serde_json::to_string_pretty(&out).expect("a sweep result serialises")
+}

@@ -1,0 +1,36 @@
+//! # gggv: g-g-g-v diagrams by quasi-steady-state black-box simulation
+//!
+//! The pipeline, one module each:
+//!
+//! 1. [`setup`]: parameters, grid and manoeuvre settings, validated once;
+//! 2. [`model`]: the black-box [`model::VehicleModel`] interface and the models behind it,
+//!    integrated by [`integrate`]'s Dormand–Prince step;
+//! 3. [`maneuver`]: one QSS ramp-steer run per (g̃, v, a_x);
+//! 4. [`sweep`]: the grid, run in parallel, results in grid order;
+//! 5. [`export`]: the result cube as CSV / JSON.
+//!
+//! ```
+//! use gggv::setup::{Range, Setup};
+//!
+//! let mut setup = Setup::default(); // validation model, reference default grid
+//! setup.grid.v = Range::single(40.0);
+//! setup.grid.gz = Range::single(9.81);
+//! setup.grid.ax = Range::single(0.0);
+//! let result = gggv::sweep::run(&setup, &gggv::sweep::Hooks::default()).unwrap();
+//! let ay = result.runs[0].ay_corr_mps2.unwrap();
+//! assert!((ay - 396f64.sqrt()).abs() < 1e-9); // √(20² − 2²), the analytic answer
+//! ```
+//!
+//! Everything is deterministic: every transcendental function goes through `libm`, so the same
+//! setup gives the same bits for any thread count, natively and in wasm.
+
+pub mod error;
+pub mod export;
+pub mod integrate;
+pub mod maneuver;
+pub mod model;
+pub mod num;
+pub mod setup;
+pub mod sweep;
+
+pub use error::{Error, Result};

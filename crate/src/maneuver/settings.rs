@@ -1,0 +1,337 @@
+//! Every constant of the QSS manoeuvre, named, documented and (de)serialisable.
+//!
+//! Two presets: [`ManeuverSettings::default`] (gggv's procedure) and
+//! [`ManeuverSettings::reference`] (the constants of the paper's reference implementation,
+//! `qss-procedure.md` §2–3). gggv differs from the reference only where the reference is not
+//! accurate enough or wastes simulated time; each such field says so.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{self, Error, Result};
+
+/// Which preset the settings started from (informational; every field is explicit).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Procedure {
+    /// gggv's defaults: tighter settle test, ramp continues from the step-test angle.
+    #[default]
+    Gggv,
+    /// The paper's reference implementation's constants.
+    Reference,
+}
+
+impl std::str::FromStr for Procedure {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "gggv" => Ok(Procedure::Gggv),
+            "reference" => Ok(Procedure::Reference),
+            _ => Err(Error::invalid("procedure", s, "allowed: gggv, reference")),
+        }
+    }
+}
+
+/// Constants of one QSS ramp-steer run. Times are in seconds of simulated time and are
+/// converted to whole steps of `dt_s` (rounded up).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ManeuverSettings {
+    /// The preset these settings started from.
+    pub procedure: Procedure,
+    /// Integration step t_s [s]. Default per model (4 ms for the validation model).
+    pub dt_s: f64,
+    /// No torque or steering is sent before this time [s] (`wait_PID`, 0.1 s: the PID runs
+    /// from step 26 at 4 ms). With 0 the PID runs from the first step.
+    pub wait_pid_s: f64,
+    /// The external force starts after this time [s] (`wait_f_ext`, 0.5 s).
+    pub wait_ext_force_s: f64,
+    /// The external force ramps linearly to full over this time [s] (reference: 2000 steps,
+    /// 8 s at 4 ms), or less with `ext_force_ramp_rate_mps3`.
+    pub ext_force_ramp_s: f64,
+    /// When > 0, the external forces ramp in at this rate of emulated acceleration
+    /// max(|a_x|, |g̃ − 9.81|) [m/s³], but never longer than `ext_force_ramp_s`. gggv: 2.5,
+    /// the reference's own rate at |a_x| = 20, so no run sees a faster force change than the
+    /// reference's runs near the envelope, and runs with small a_x do not wait 8 s. 0: the
+    /// reference's fixed duration.
+    pub ext_force_ramp_rate_mps3: f64,
+    /// Speed PID proportional gain [N·m per m/s].
+    pub pid_kp: f64,
+    /// Speed PID integral gain [N·m per m].
+    pub pid_ki: f64,
+    /// Speed PID derivative gain [N·m per m/s²].
+    pub pid_kd: f64,
+    /// Lower limit of the total PID torque [N·m] (braking).
+    pub torque_min_nm: f64,
+    /// Upper limit of the total PID torque [N·m] (drive).
+    pub torque_max_nm: f64,
+    /// Feedforward in the speed controller (gggv; the reference has none). When the PID
+    /// starts, the net a_x it measures (drag, rolling resistance) is cancelled by a constant
+    /// force −m·a_x,0, and every later change of the external force F_x,ext is cancelled as
+    /// it is applied; both are turned into torque with the rolling radii and the torque
+    /// split. The PID only corrects what is left, so the car settles in a fraction of a
+    /// second instead of 10–30 s, which the converged settle test would otherwise need. Uses
+    /// only the black-box interface (outputs, mass, radii).
+    pub pid_feedforward: bool,
+    /// Settled when |v − v_set| is below this [m/s]. Reference 0.05; gggv 0.01, because the
+    /// ramp must not start before F_x has converged near the force limit (§5).
+    pub settle_v_tol_mps: f64,
+    /// Settled when |mean a_x| is below this [m/s²]. Reference 0.1; gggv 1e-5. Near the ends
+    /// of the envelope a_y,max = √(a_max² − F_x²/m²) magnifies an F_x error by F_x/(m a_y)
+    /// (16× at a_x = 17.96), and the PID converges from one side, so the ramp must start on a
+    /// converged F_x; 1e-5 costs 4 % more steps than 1e-3 and cuts the largest error on the
+    /// default grid from 3.7e-4 to 3.7e-6 m/s².
+    pub settle_ax_tol_mps2: f64,
+    /// Length of the moving means of a_x, ψ̇ and ψ̇_ss [s] (`mean_s`, 0.15 s).
+    pub mean_window_s: f64,
+    /// Steering step of the gain test Δδ [rad] (0.001).
+    pub step_delta_rad: f64,
+    /// The step rises linearly to Δδ over this time [s] (1.5 s).
+    pub step_rise_s: f64,
+    /// κ is read this long after the gain test began [s] (3.0 s).
+    pub step_read_s: f64,
+    /// After the gain test, the ramp continues from Δδ (gggv) instead of returning to 0 and
+    /// waiting for a_y to decay (reference). The car is settled at Δδ, so nothing is lost
+    /// but about 4 s of simulated time per run.
+    pub ramp_from_step: bool,
+    /// Reference path only: the test is complete after this time [s] once a_y·cosβ is below
+    /// `step_return_ay_mps2` (1500 steps, 6 s).
+    pub step_return_s: f64,
+    /// Reference path only: a_y·cosβ below which the car counts as straight again [m/s²].
+    pub step_return_ay_mps2: f64,
+    /// Target rate of the lateral-acceleration ramp [m/s³]: δ̇ = rate / κ (paper: 1).
+    pub target_ay_rate_mps3: f64,
+    /// The ramp starts only while the yaw-error rate ė is below this [rad/s²] (0.1).
+    pub ramp_start_yaw_err_rate: f64,
+    /// Open-loop instability when ė = |Δ mean ψ̇ − Δ mean ψ̇_ss| / t_s exceeds this [rad/s²]
+    /// (`ddpsi_err_detect`, 0.1).
+    pub yaw_err_rate_detect: f64,
+    /// Open-loop instability when e = |mean ψ̇ − mean ψ̇_ss| exceeds this [rad/s] (the
+    /// paper's |a_y − vψ̇| > ε_th divided by v; 0.1).
+    pub yaw_err_max: f64,
+    /// A sample is stable when ė is below this [rad/s²] (`ddpsi_err_max`, 0.02); the oversteer
+    /// limit is the last stable sample before the instability.
+    pub yaw_err_rate_stable: f64,
+    /// Understeer peak found when the body a_y has not risen for this long [s] (2 s).
+    pub no_increase_s: f64,
+    /// The ramp ends when the steering request exceeds this [rad] (1).
+    pub delta_max_rad: f64,
+    /// The car has lost its speed when |v − v_set| exceeds this [m/s] (5).
+    pub speed_loss_mps: f64,
+    /// Time limit of one run [s] (300).
+    pub t_max_s: f64,
+}
+
+impl Default for ManeuverSettings {
+    fn default() -> Self {
+        Self {
+            procedure: Procedure::Gggv,
+            ext_force_ramp_rate_mps3: 2.5,
+            pid_feedforward: true,
+            settle_v_tol_mps: 0.01,
+            settle_ax_tol_mps2: 1e-5,
+            ramp_from_step: true,
+            ..Self::reference()
+        }
+    }
+}
+
+impl ManeuverSettings {
+    /// The paper's reference implementation's constants.
+    pub fn reference() -> Self {
+        Self {
+            procedure: Procedure::Reference,
+            dt_s: 0.004,
+            wait_pid_s: 0.1,
+            wait_ext_force_s: 0.5,
+            ext_force_ramp_s: 8.0,
+            ext_force_ramp_rate_mps3: 0.0,
+            pid_kp: 1000.0,
+            pid_ki: 800.0,
+            pid_kd: 0.0,
+            torque_min_nm: -15000.0,
+            torque_max_nm: 10000.0,
+            pid_feedforward: false,
+            settle_v_tol_mps: 0.05,
+            settle_ax_tol_mps2: 0.1,
+            mean_window_s: 0.15,
+            step_delta_rad: 0.001,
+            step_rise_s: 1.5,
+            step_read_s: 3.0,
+            ramp_from_step: false,
+            step_return_s: 6.0,
+            step_return_ay_mps2: 0.01,
+            target_ay_rate_mps3: 1.0,
+            ramp_start_yaw_err_rate: 0.1,
+            yaw_err_rate_detect: 0.1,
+            yaw_err_max: 0.1,
+            yaw_err_rate_stable: 0.02,
+            no_increase_s: 2.0,
+            delta_max_rad: 1.0,
+            speed_loss_mps: 5.0,
+            t_max_s: 300.0,
+        }
+    }
+
+    /// The preset of `procedure` with the step `dt_s`.
+    pub fn preset(procedure: Procedure, dt_s: f64) -> Self {
+        let base = match procedure {
+            Procedure::Gggv => Self::default(),
+            Procedure::Reference => Self::reference(),
+        };
+        Self { dt_s, ..base }
+    }
+
+    /// Checks every field; the error names it (`maneuver.<field>`).
+    pub fn validate(&self) -> Result<()> {
+        let p = |n: &str, v| error::positive(&format!("maneuver.{n}"), v);
+        let nn = |n: &str, v| error::non_negative(&format!("maneuver.{n}"), v);
+        error::within("maneuver.dt_s", self.dt_s, 1e-5, 0.05)?;
+        nn("wait_pid_s", self.wait_pid_s)?;
+        nn("wait_ext_force_s", self.wait_ext_force_s)?;
+        nn("ext_force_ramp_s", self.ext_force_ramp_s)?;
+        nn("ext_force_ramp_rate_mps3", self.ext_force_ramp_rate_mps3)?;
+        nn("pid_kp", self.pid_kp)?;
+        nn("pid_ki", self.pid_ki)?;
+        nn("pid_kd", self.pid_kd)?;
+        if !(self.torque_min_nm.is_finite() && self.torque_min_nm < 0.0) {
+            return Err(Error::invalid(
+                "maneuver.torque_min_nm",
+                self.torque_min_nm,
+                "must be a finite number < 0",
+            ));
+        }
+        p("torque_max_nm", self.torque_max_nm)?;
+        p("settle_v_tol_mps", self.settle_v_tol_mps)?;
+        p("settle_ax_tol_mps2", self.settle_ax_tol_mps2)?;
+        p("mean_window_s", self.mean_window_s)?;
+        error::within("maneuver.step_delta_rad", self.step_delta_rad, 1e-7, 0.1)?;
+        nn("step_rise_s", self.step_rise_s)?;
+        if !(self.step_read_s.is_finite() && self.step_read_s > self.step_rise_s) {
+            return Err(Error::invalid(
+                "maneuver.step_read_s",
+                self.step_read_s,
+                format!(
+                    "must be finite and > maneuver.step_rise_s = {}",
+                    self.step_rise_s
+                ),
+            ));
+        }
+        nn("step_return_s", self.step_return_s)?;
+        p("step_return_ay_mps2", self.step_return_ay_mps2)?;
+        p("target_ay_rate_mps3", self.target_ay_rate_mps3)?;
+        p("ramp_start_yaw_err_rate", self.ramp_start_yaw_err_rate)?;
+        p("yaw_err_rate_detect", self.yaw_err_rate_detect)?;
+        p("yaw_err_max", self.yaw_err_max)?;
+        p("yaw_err_rate_stable", self.yaw_err_rate_stable)?;
+        p("no_increase_s", self.no_increase_s)?;
+        p("delta_max_rad", self.delta_max_rad)?;
+        p("speed_loss_mps", self.speed_loss_mps)?;
+        error::within("maneuver.t_max_s", self.t_max_s, 1.0, 3600.0)?;
+        Ok(())
+    }
+
+    /// Steps over which the external forces of `target` ramp in.
+    pub(crate) fn ext_force_ramp_steps(&self, ax_mps2: f64, gz_mps2: f64) -> u64 {
+        let full = self.steps(self.ext_force_ramp_s);
+        if self.ext_force_ramp_rate_mps3 > 0.0 {
+            let emulated = ax_mps2.abs().max((gz_mps2 - crate::maneuver::G_MPS2).abs());
+            self.steps(emulated / self.ext_force_ramp_rate_mps3)
+                .min(full)
+        } else {
+            full
+        }
+    }
+
+    /// A duration as a whole number of steps, rounded up (0.15 s at 4 ms is 38 samples, as
+    /// in the reference); the small tolerance keeps exact multiples such as 0.1 / 0.004 at 25.
+    pub(crate) fn steps(&self, seconds: f64) -> u64 {
+        libm::ceil(seconds / self.dt_s - 1e-9) as u64
+    }
+}
+
+/// How the PID's total torque reaches the wheels (the vehicle's side of the manoeuvre).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DriveSettings {
+    /// Share of drive torque on the rear axle (`cDiff`; 1 = rear-wheel drive, 0 = front).
+    pub rear_drive_share: f64,
+    /// Share of brake torque on the front axle (brake balance, 0.6).
+    pub brake_front_share: f64,
+}
+
+impl Default for DriveSettings {
+    fn default() -> Self {
+        Self {
+            rear_drive_share: 1.0,
+            brake_front_share: 0.6,
+        }
+    }
+}
+
+impl DriveSettings {
+    /// Checks both shares are in [0, 1].
+    pub fn validate(&self) -> Result<()> {
+        error::within("drive.rear_drive_share", self.rear_drive_share, 0.0, 1.0)?;
+        error::within("drive.brake_front_share", self.brake_front_share, 0.0, 1.0)
+    }
+
+    /// The total torque that makes a longitudinal wheel force `force_n` [N] with rolling
+    /// radii (front, rear) under this split.
+    #[inline]
+    pub fn torque_for_force(&self, force_n: f64, radii_m: (f64, f64)) -> f64 {
+        let front = if force_n >= 0.0 {
+            1.0 - self.rear_drive_share
+        } else {
+            self.brake_front_share
+        };
+        force_n / (front / radii_m.0 + (1.0 - front) / radii_m.1)
+    }
+
+    /// Splits a total torque T [N·m] per wheel (FL, FR, RL, RR): T ≥ 0 to the driven axles,
+    /// T < 0 by brake balance, half of each axle's share per wheel.
+    #[inline]
+    pub fn split(&self, total_nm: f64) -> [f64; 4] {
+        let front = if total_nm >= 0.0 {
+            1.0 - self.rear_drive_share
+        } else {
+            self.brake_front_share
+        };
+        let f = 0.5 * front * total_nm;
+        let r = 0.5 * (1.0 - front) * total_nm;
+        [f, f, r, r]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn torque_split_sums_to_the_total() {
+        let d = DriveSettings::default();
+        assert_eq!(d.split(1000.0), [0.0, 0.0, 500.0, 500.0]);
+        let b = d.split(-1000.0);
+        assert_eq!(b, [-300.0, -300.0, -200.0, -200.0]);
+        assert_eq!(b.iter().sum::<f64>(), -1000.0);
+    }
+
+    #[test]
+    fn presets_validate_and_differ_where_documented() {
+        ManeuverSettings::default().validate().unwrap();
+        ManeuverSettings::reference().validate().unwrap();
+        let r = ManeuverSettings::reference();
+        assert_eq!(r.settle_ax_tol_mps2, 0.1);
+        assert_eq!(r.steps(r.mean_window_s), 38);
+        assert_eq!(r.steps(r.ext_force_ramp_s), 2000);
+    }
+
+    #[test]
+    fn bad_settings_name_the_field() {
+        let s = ManeuverSettings {
+            dt_s: -0.004,
+            ..ManeuverSettings::default()
+        };
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("maneuver.dt_s") && e.contains("-0.004"), "{e}");
+    }
+}

@@ -1,0 +1,76 @@
+//! The black-box vehicle-model interface and the models behind it.
+//!
+//! The QSS driver sees a model only through [`VehicleModel`]: it sets [`Inputs`], calls
+//! [`VehicleModel::step`], and reads [`Outputs`]. Nothing else about the model is used, so
+//! any model that implements the trait (the paper's point) can be swept.
+
+pub mod validation;
+
+pub use validation::{PointMassValidation, ValidationParams};
+
+/// Wheel order used everywhere: front-left, front-right, rear-left, rear-right.
+pub const WHEELS: [&str; 4] = ["FL", "FR", "RL", "RR"];
+
+/// What the driver commands during one step (held constant over the step).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Inputs {
+    /// Requested road-wheel steering angle δ [rad], positive turns left.
+    pub steering_rad: f64,
+    /// Drive (positive) or brake (negative) torque per wheel, FL, FR, RL, RR [N·m].
+    pub wheel_torque_nm: [f64; 4],
+    /// External force at the CoG along body x [N] (F_x,ext = −m·a_x, paper eq. 1).
+    pub ext_force_x_n: f64,
+    /// External force at the CoG along body z, z up [N] (F_z,ext = −m·(g̃ − 9.81)).
+    pub ext_force_z_n: f64,
+}
+
+/// What the driver reads after a step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outputs {
+    /// Body-frame velocity, forward [m/s].
+    pub v_x_mps: f64,
+    /// Body-frame velocity, left [m/s].
+    pub v_y_mps: f64,
+    /// Body-frame acceleration without gravity, forward [m/s²]; the net acceleration
+    /// including the external force.
+    pub a_x_mps2: f64,
+    /// Body-frame acceleration without gravity, left [m/s²].
+    pub a_y_mps2: f64,
+    /// Yaw rate ψ̇ [rad/s], counter-clockwise seen from above.
+    pub yaw_rate_radps: f64,
+}
+
+/// The state a run starts from: straight driving at `v_x_mps` with rolling wheels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InitialState {
+    /// Forward speed [m/s].
+    pub v_x_mps: f64,
+    /// Wheel angular speeds FL, FR, RL, RR [rad/s] (v / r for rolling wheels).
+    pub wheel_speed_radps: [f64; 4],
+}
+
+/// A vehicle model driven as a black box: set inputs, step by `dt`, read outputs.
+///
+/// `step` cannot fail; a model that diverges reports non-finite outputs and the driver marks
+/// the run as failed. Implementations keep all their memory in `self`, so two runs never share
+/// state.
+pub trait VehicleModel {
+    /// Total mass m [kg], used for the external forces.
+    fn mass_kg(&self) -> f64;
+    /// Rolling radii (front, rear) [m], used to initialise the wheel speeds.
+    fn rolling_radii_m(&self) -> (f64, f64);
+    /// Puts the model into `initial`, everything else at rest / static equilibrium.
+    fn reset(&mut self, initial: &InitialState);
+    /// Sets the inputs for the following steps (zero-order hold).
+    fn set_inputs(&mut self, inputs: &Inputs);
+    /// Advances the model by `dt_s` seconds.
+    fn step(&mut self, dt_s: f64);
+    /// The outputs after the last step (or after `reset`).
+    fn outputs(&self) -> Outputs;
+    /// Names (with units) of the extra signals [`VehicleModel::signals`] writes.
+    fn signal_names(&self) -> &'static [&'static str] {
+        &[]
+    }
+    /// Writes the extra inspection signals, in the order of `signal_names`, into `out`.
+    fn signals(&self, _out: &mut [f64]) {}
+}

@@ -1,0 +1,488 @@
+//! Everything a sweep needs, as one serialisable [`Setup`]: model and its parameters, the grid,
+//! the manoeuvre settings and the drive split.
+//!
+//! A setup is read from TOML or from an earlier `gggv.json` by merging the file over the
+//! defaults of its model and procedure, so a file names only what it changes; unknown keys are
+//! errors. [`Setup::validate`] checks everything once, before any run starts.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::maneuver::{DriveSettings, ManeuverSettings, Procedure};
+use crate::model::ValidationParams;
+use crate::num::linspace;
+
+/// Largest grid a sweep accepts (runs).
+pub const MAX_RUNS: usize = 1_000_000;
+
+/// The models gggv can sweep, by their `--model` names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelKind {
+    /// The force-constrained validation model with the analytic circle.
+    Validation,
+}
+
+impl ModelKind {
+    /// Every model name accepted by `--model`.
+    pub const NAMES: &'static [&'static str] = &["validation"];
+
+    /// Parses a `--model` name.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "validation" => Ok(ModelKind::Validation),
+            _ => Err(Error::invalid(
+                "model",
+                name,
+                format!("allowed: {}", Self::NAMES.join(", ")),
+            )),
+        }
+    }
+
+    /// The model's default integration step [s].
+    pub fn default_dt_s(self) -> f64 {
+        match self {
+            ModelKind::Validation => 0.004,
+        }
+    }
+
+    /// The manoeuvre defaults for this model: the procedure's preset with the model's step.
+    /// gggv starts the PID at once on the validation model, which has no start-up transient
+    /// (the 0.1 s coast of the reference only costs a speed error the PID must recover).
+    pub fn maneuver_defaults(self, procedure: Procedure) -> ManeuverSettings {
+        let mut m = ManeuverSettings::preset(procedure, self.default_dt_s());
+        if procedure == Procedure::Gggv && self == ModelKind::Validation {
+            m.wait_pid_s = 0.0;
+        }
+        m
+    }
+}
+
+/// A `linspace(min, max, count)` range.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Range {
+    /// First value.
+    pub min: f64,
+    /// Last value.
+    pub max: f64,
+    /// Number of values (≥ 1).
+    pub count: usize,
+}
+
+impl Range {
+    /// `min:max:count`.
+    pub const fn new(min: f64, max: f64, count: usize) -> Self {
+        Self { min, max, count }
+    }
+
+    /// The one value `x` (`x:x:1`).
+    pub const fn single(x: f64) -> Self {
+        Self::new(x, x, 1)
+    }
+
+    /// Parses `min:max:count` or a single value `x`; `name` goes into the error message.
+    pub fn parse(name: &str, text: &str) -> Result<Self> {
+        let parts: Vec<&str> = text.split(':').collect();
+        let number = |t: &str| {
+            t.trim().parse::<f64>().map_err(|_| {
+                Error::invalid(
+                    name,
+                    text,
+                    format!("'{t}' is not a number; expected min:max:count or a single value"),
+                )
+            })
+        };
+        let range = match parts.as_slice() {
+            [x] => Self::single(number(x)?),
+            [a, b, n] => {
+                let count = n.trim().parse::<usize>().map_err(|_| {
+                    Error::invalid(
+                        name,
+                        text,
+                        format!("count '{n}' is not a whole number >= 1"),
+                    )
+                })?;
+                Self::new(number(a)?, number(b)?, count)
+            }
+            _ => {
+                return Err(Error::invalid(
+                    name,
+                    text,
+                    "expected min:max:count (e.g. 30:50:3) or a single value",
+                ))
+            }
+        };
+        // Quote the user's own text (e.g. `nan:1:3`), not the parsed numbers.
+        range.validate(name).map_err(|e| match e {
+            Error::InvalidParameter { name, allowed, .. } => Error::InvalidParameter {
+                name,
+                value: text.to_string(),
+                allowed,
+            },
+            other => other,
+        })?;
+        Ok(range)
+    }
+
+    /// Checks the range is finite, ordered and non-empty.
+    pub fn validate(&self, name: &str) -> Result<()> {
+        let text = format!("{}:{}:{}", self.min, self.max, self.count);
+        if !(self.min.is_finite() && self.max.is_finite()) {
+            return Err(Error::invalid(
+                name,
+                text,
+                "min and max must be finite numbers",
+            ));
+        }
+        if self.count == 0 {
+            return Err(Error::invalid(name, text, "count must be >= 1"));
+        }
+        if self.min > self.max {
+            return Err(Error::invalid(
+                name,
+                text,
+                "min must not be greater than max",
+            ));
+        }
+        if self.count == 1 && self.min != self.max {
+            return Err(Error::invalid(
+                name,
+                text,
+                "a count of 1 needs min == max (or give a single value)",
+            ));
+        }
+        if self.count > 1 && self.min == self.max {
+            return Err(Error::invalid(name, text, "min == max needs a count of 1"));
+        }
+        Ok(())
+    }
+
+    /// The values, as `numpy.linspace`.
+    pub fn values(&self) -> Vec<f64> {
+        linspace(self.min, self.max, self.count)
+    }
+}
+
+impl std::fmt::Display for Range {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}:{}", self.min, self.max, self.count)
+    }
+}
+
+/// The (g̃, v, a_x) grid. Run order: g̃ slowest, a_x fastest.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Grid {
+    /// Total vertical acceleration g̃ [m/s²] (9.81 on a flat road).
+    pub gz: Range,
+    /// Speed [m/s].
+    pub v: Range,
+    /// Longitudinal acceleration a_x [m/s²].
+    pub ax: Range,
+    /// Insert a_x = 0 before the first positive value when it is missing (as the reference).
+    pub insert_zero_ax: bool,
+}
+
+impl Default for Grid {
+    /// The reference default grid: v 30..50 in 3, g̃ 10..12 in 2, a_x −30..20 in 50 (+ 0).
+    fn default() -> Self {
+        Self {
+            gz: Range::new(10.0, 12.0, 2),
+            v: Range::new(30.0, 50.0, 3),
+            ax: Range::new(-30.0, 20.0, 50),
+            insert_zero_ax: true,
+        }
+    }
+}
+
+/// The grid's values along each axis.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GridValues {
+    /// g̃ values [m/s²].
+    pub gz: Vec<f64>,
+    /// Speeds [m/s].
+    pub v: Vec<f64>,
+    /// a_x values [m/s²], with 0 inserted when asked.
+    pub ax: Vec<f64>,
+}
+
+impl GridValues {
+    /// Number of runs.
+    pub fn len(&self) -> usize {
+        self.gz.len() * self.v.len() * self.ax.len()
+    }
+
+    /// Whether the grid is empty.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// (g̃, v, a_x) of run `index` in grid order.
+    pub fn target(&self, index: usize) -> crate::maneuver::Target {
+        let nax = self.ax.len();
+        let nv = self.v.len();
+        crate::maneuver::Target {
+            gz_mps2: self.gz[index / (nv * nax)],
+            v_mps: self.v[(index / nax) % nv],
+            ax_mps2: self.ax[index % nax],
+        }
+    }
+}
+
+impl Grid {
+    /// Checks the three ranges and the total size.
+    pub fn validate(&self) -> Result<()> {
+        self.gz.validate("grid.gz")?;
+        self.v.validate("grid.v")?;
+        self.ax.validate("grid.ax")?;
+        if self.v.min <= 1.0 {
+            return Err(Error::invalid("grid.v", self.v, "speeds must be > 1 m/s"));
+        }
+        if self.gz.min <= 0.0 {
+            return Err(Error::invalid(
+                "grid.gz",
+                self.gz,
+                "g̃ must be > 0 m/s² (9.81 is a flat road)",
+            ));
+        }
+        let too_big = || {
+            Error::invalid(
+                "grid",
+                format!(
+                    "{} x {} x {} runs",
+                    self.gz.count, self.v.count, self.ax.count
+                ),
+                format!("at most {MAX_RUNS} runs per sweep"),
+            )
+        };
+        if [self.gz, self.v, self.ax]
+            .iter()
+            .any(|r| r.count > MAX_RUNS)
+            || self.values_unchecked().len() > MAX_RUNS
+        {
+            return Err(too_big());
+        }
+        Ok(())
+    }
+
+    /// The grid's values, after [`Grid::validate`].
+    pub fn values(&self) -> Result<GridValues> {
+        self.validate()?;
+        Ok(self.values_unchecked())
+    }
+
+    fn values_unchecked(&self) -> GridValues {
+        let mut ax = self.ax.values();
+        if self.insert_zero_ax && !ax.contains(&0.0) {
+            if let Some(first_positive) = ax.iter().position(|&a| a > 0.0) {
+                ax.insert(first_positive, 0.0);
+            }
+        }
+        GridValues {
+            gz: self.gz.values(),
+            v: self.v.values(),
+            ax,
+        }
+    }
+}
+
+/// Everything needed to reproduce a sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Setup {
+    /// The model's `--model` name.
+    pub model: String,
+    /// Parameters of the validation model.
+    pub validation: ValidationParams,
+    /// The grid.
+    pub grid: Grid,
+    /// The manoeuvre's constants, including the step `dt_s`.
+    pub maneuver: ManeuverSettings,
+    /// Torque split of the speed controller.
+    pub drive: DriveSettings,
+}
+
+impl Default for Setup {
+    fn default() -> Self {
+        Self::defaults(ModelKind::Validation, Procedure::Gggv)
+    }
+}
+
+impl Setup {
+    /// The defaults for a model and procedure (dt from the model).
+    pub fn defaults(kind: ModelKind, procedure: Procedure) -> Self {
+        let name = match kind {
+            ModelKind::Validation => "validation",
+        };
+        Self {
+            model: name.to_string(),
+            validation: ValidationParams::default(),
+            grid: Grid::default(),
+            maneuver: kind.maneuver_defaults(procedure),
+            drive: DriveSettings::default(),
+        }
+    }
+
+    /// The model this setup names.
+    pub fn model_kind(&self) -> Result<ModelKind> {
+        ModelKind::parse(&self.model)
+    }
+
+    /// Checks everything; the error names the first bad field.
+    pub fn validate(&self) -> Result<()> {
+        match self.model_kind()? {
+            ModelKind::Validation => self.validation.validate()?,
+        }
+        self.grid.validate()?;
+        self.maneuver.validate()?;
+        self.drive.validate()
+    }
+
+    /// Reads a setup from TOML or JSON text (a setup, or a whole `gggv.json` result whose
+    /// `setup` is used), merged over the defaults. `model` and `procedure` given here win over
+    /// the file's. `source_name` is used in error messages.
+    pub fn from_text(
+        text: &str,
+        source_name: &str,
+        model: Option<&str>,
+        procedure: Option<Procedure>,
+    ) -> Result<Self> {
+        let config_err = |message: String| Error::Config {
+            source_name: source_name.to_string(),
+            message,
+        };
+        let trimmed = text.trim_start();
+        let mut value: serde_json::Value = if trimmed.starts_with('{') {
+            serde_json::from_str(text).map_err(|e| config_err(format!("invalid JSON: {e}")))?
+        } else {
+            let t: toml::Table =
+                toml::from_str(text).map_err(|e| config_err(format!("invalid TOML: {e}")))?;
+            serde_json::to_value(t).map_err(|e| config_err(e.to_string()))?
+        };
+        if let Some(inner) = value.get("setup") {
+            value = inner.clone();
+        }
+        let object = value
+            .as_object()
+            .ok_or_else(|| config_err("expected a table of settings at the top level".into()))?;
+        let file_model = object.get("model").and_then(|m| m.as_str());
+        let file_procedure = object
+            .get("maneuver")
+            .and_then(|m| m.get("procedure"))
+            .and_then(|p| p.as_str())
+            .map(|p| p.parse::<Procedure>())
+            .transpose()?;
+        let kind = ModelKind::parse(model.or(file_model).unwrap_or("validation"))?;
+        let procedure = procedure.or(file_procedure).unwrap_or_default();
+        let mut merged =
+            serde_json::to_value(Self::defaults(kind, procedure)).expect("a setup serialises");
+        merge(&mut merged, value);
+        if let Some(m) = model {
+            merged["model"] = serde_json::Value::String(m.to_string());
+        }
+        merged["maneuver"]["procedure"] = serde_json::to_value(procedure).expect("serialises");
+        let setup: Setup = serde_json::from_value(merged).map_err(|e| config_err(e.to_string()))?;
+        Ok(setup)
+    }
+}
+
+/// Deep-merges `patch` into `base`: objects key by key, everything else replaced. Ranges may
+/// be written as "min:max:count" strings; they become objects here.
+fn merge(base: &mut serde_json::Value, patch: serde_json::Value) {
+    use serde_json::Value;
+    match (base, patch) {
+        (Value::Object(b), Value::Object(p)) => {
+            for (k, v) in p {
+                match b.get_mut(&k) {
+                    Some(slot) => merge(slot, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (slot @ Value::Object(_), Value::String(s))
+            if s.contains(':') || s.parse::<f64>().is_ok() =>
+        {
+            // A range written as text; an unparsable one is kept as text and fails to
+            // deserialise with a message naming the key.
+            match Range::parse("range", &s) {
+                Ok(r) => *slot = serde_json::to_value(r).expect("serialises"),
+                Err(_) => *slot = Value::String(s),
+            }
+        }
+        (slot, p) => *slot = p,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_grid_has_306_runs() {
+        assert_eq!(Grid::default().values().unwrap().len(), 306);
+    }
+
+    #[test]
+    fn zero_is_inserted_before_the_first_positive() {
+        let g = Grid {
+            ax: Range::new(-3.0, 3.0, 4),
+            ..Grid::default()
+        };
+        assert_eq!(g.values().unwrap().ax, vec![-3.0, -1.0, 0.0, 1.0, 3.0]);
+        let g = Grid {
+            ax: Range::new(-3.0, -1.0, 3),
+            ..Grid::default()
+        };
+        assert_eq!(g.values().unwrap().ax.len(), 3);
+    }
+
+    #[test]
+    fn ranges_parse_and_refuse() {
+        assert_eq!(
+            Range::parse("--ax", "-30:20:50").unwrap(),
+            Range::new(-30.0, 20.0, 50)
+        );
+        assert_eq!(Range::parse("--v", "40").unwrap(), Range::single(40.0));
+        for bad in [
+            "50:30:3", "nan:1:3", "1:2:0", "1:2", "a", "1:2:x", "inf:1:2",
+        ] {
+            let e = Range::parse("--v", bad).unwrap_err().to_string();
+            assert!(
+                e.contains("--v") && e.contains(bad.split(':').next().unwrap()),
+                "{bad}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn huge_grids_are_refused() {
+        let g = Grid {
+            ax: Range::new(-30.0, 20.0, 1000),
+            v: Range::new(10.0, 90.0, 1000),
+            ..Grid::default()
+        };
+        assert!(g.validate().unwrap_err().to_string().contains("1000000"));
+    }
+
+    #[test]
+    fn toml_overrides_merge_over_defaults() {
+        let text = "[validation]\nmass_kg = 900.0\n[grid]\nv = \"20:40:2\"\n[maneuver]\nprocedure = \"reference\"\n";
+        let s = Setup::from_text(text, "t.toml", None, None).unwrap();
+        assert_eq!(s.validation.mass_kg, 900.0);
+        assert_eq!(s.grid.v, Range::new(20.0, 40.0, 2));
+        assert_eq!(s.maneuver, ManeuverSettings::reference());
+        let e = Setup::from_text("[grid]\nspeed = 3\n", "t.toml", None, None)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("t.toml") && e.contains("speed"), "{e}");
+    }
+
+    #[test]
+    fn a_setup_round_trips_through_json() {
+        let s = Setup::default();
+        let text = serde_json::to_string(&s).unwrap();
+        assert_eq!(Setup::from_text(&text, "x.json", None, None).unwrap(), s);
+    }
+}

@@ -1,0 +1,154 @@
+//! The sweep: every (g̃, v, a_x) of the grid, run in parallel, results in grid order.
+//!
+//! Runs are independent and deterministic, so the result is bit-identical for any thread
+//! count. A run that fails is marked in its [`RunResult`]; the rest of the sweep goes on.
+
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::maneuver::{self, RunResult, Target, TimeSeries};
+use crate::model::{PointMassValidation, VehicleModel};
+use crate::setup::{GridValues, ModelKind, Setup};
+
+/// Progress callback: (runs done, total).
+pub type ProgressFn<'a> = &'a (dyn Fn(usize, usize) + Sync);
+/// Result callback: (grid index, result).
+pub type ResultFn<'a> = &'a (dyn Fn(usize, &RunResult) + Sync);
+
+/// Callbacks and limits of a sweep. All optional.
+#[derive(Default)]
+pub struct Hooks<'a> {
+    /// Called after each run with (runs done, total), from whichever thread ran it.
+    pub progress: Option<ProgressFn<'a>>,
+    /// Called after each run with its grid index and result (for streaming to a page).
+    pub on_result: Option<ResultFn<'a>>,
+    /// Set to `true` to stop the sweep; it then returns [`Error::Cancelled`].
+    pub cancel: Option<&'a AtomicBool>,
+    /// Number of worker threads (native only); `None` uses rayon's current pool.
+    pub threads: Option<usize>,
+}
+
+/// A finished sweep: the setup, the grid's values and one result per run in grid order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepResult {
+    /// What was run.
+    pub setup: Setup,
+    /// The grid's axis values.
+    pub grid: GridValues,
+    /// One result per run, index = (i_gz · n_v + i_v) · n_ax + i_ax.
+    pub runs: Vec<RunResult>,
+}
+
+/// A model ready to run: built and checked once, cloned fresh for every run.
+#[derive(Clone, Debug)]
+pub enum PreparedModel {
+    /// The validation model.
+    Validation(PointMassValidation),
+}
+
+impl PreparedModel {
+    /// Builds the model the setup names, checking its parameters.
+    pub fn new(setup: &Setup) -> Result<Self> {
+        Ok(match setup.model_kind()? {
+            ModelKind::Validation => {
+                PreparedModel::Validation(PointMassValidation::new(setup.validation)?)
+            }
+        })
+    }
+
+    /// Runs one target on a fresh copy of the model (static dispatch inside the run).
+    pub fn run(
+        &self,
+        setup: &Setup,
+        target: &Target,
+        record: Option<&mut TimeSeries>,
+        cancel: Option<&AtomicBool>,
+    ) -> RunResult {
+        fn go<M: VehicleModel + Clone>(
+            proto: &M,
+            setup: &Setup,
+            target: &Target,
+            record: Option<&mut TimeSeries>,
+            cancel: Option<&AtomicBool>,
+        ) -> RunResult {
+            let mut model = proto.clone();
+            maneuver::run(
+                &mut model,
+                target,
+                &setup.maneuver,
+                &setup.drive,
+                record,
+                cancel,
+            )
+        }
+        match self {
+            PreparedModel::Validation(m) => go(m, setup, target, record, cancel),
+        }
+    }
+}
+
+/// Runs a single target of `setup` and records its time series.
+pub fn run_single(setup: &Setup, target: &Target) -> Result<(RunResult, TimeSeries)> {
+    setup.validate()?;
+    for (name, value) in [
+        ("v", target.v_mps),
+        ("gz", target.gz_mps2),
+        ("ax", target.ax_mps2),
+    ] {
+        if !value.is_finite() {
+            return Err(Error::invalid(name, value, "must be a finite number"));
+        }
+    }
+    if target.v_mps <= 1.0 {
+        return Err(Error::invalid("v", target.v_mps, "speeds must be > 1 m/s"));
+    }
+    if target.gz_mps2 <= 0.0 {
+        return Err(Error::invalid("gz", target.gz_mps2, "g̃ must be > 0 m/s²"));
+    }
+    let model = PreparedModel::new(setup)?;
+    let mut ts = TimeSeries::default();
+    let result = model.run(setup, target, Some(&mut ts), None);
+    Ok((result, ts))
+}
+
+/// Runs the whole grid of `setup`.
+pub fn run(setup: &Setup, hooks: &Hooks) -> Result<SweepResult> {
+    setup.validate()?;
+    let grid = setup.grid.values()?;
+    let model = PreparedModel::new(setup)?;
+    let total = grid.len();
+    let done = AtomicUsize::new(0);
+    let one = |index: usize| {
+        let result = model.run(setup, &grid.target(index), None, hooks.cancel);
+        if let Some(f) = hooks.on_result {
+            f(index, &result);
+        }
+        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some(f) = hooks.progress {
+            f(n, total);
+        }
+        result
+    };
+    let all = || -> Vec<RunResult> { (0..total).into_par_iter().map(one).collect() };
+    let runs = match hooks.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| {
+                Error::invalid("threads", n, format!("cannot start the thread pool: {e}"))
+            })?
+            .install(all),
+        None => all(),
+    };
+    if hooks.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+        return Err(Error::Cancelled);
+    }
+    Ok(SweepResult {
+        setup: setup.clone(),
+        grid,
+        runs,
+    })
+}
