@@ -357,7 +357,7 @@ impl Setup {
         } else {
             let t: toml::Table =
                 toml::from_str(text).map_err(|e| config_err(format!("invalid TOML: {e}")))?;
-            serde_json::to_value(t).map_err(|e| config_err(e.to_string()))?
+            toml_to_json(toml::Value::Table(t), "").map_err(config_err)?
         };
         if let Some(inner) = value.get("setup") {
             value = inner.clone();
@@ -381,9 +381,92 @@ impl Setup {
             merged["model"] = serde_json::Value::String(m.to_string());
         }
         merged["maneuver"]["procedure"] = serde_json::to_value(procedure).expect("serialises");
-        let setup: Setup = serde_json::from_value(merged).map_err(|e| config_err(e.to_string()))?;
-        Ok(setup)
+        from_json_value(merged).map_err(config_err)
     }
+
+    /// Overrides settings by dotted key (`validation.mass_kg=900`,
+    /// `maneuver.target_ay_rate_mps3=0.5`); the value is parsed as the key's type.
+    pub fn with_overrides<S: AsRef<str>>(&self, sets: &[S]) -> Result<Setup> {
+        let mut value = serde_json::to_value(self).expect("a setup serialises");
+        for set in sets {
+            let set = set.as_ref();
+            let bad = |allowed: String| Error::invalid("--set", set, allowed);
+            let (key, raw) = set
+                .split_once('=')
+                .ok_or_else(|| bad("expected KEY=VALUE, e.g. validation.mass_kg=900".into()))?;
+            let mut slot = &mut value;
+            for part in key.trim().split('.') {
+                slot = slot
+                    .get_mut(part)
+                    .ok_or_else(|| bad(format!("there is no setting '{key}'")))?;
+            }
+            let raw = raw.trim();
+            *slot = match slot {
+                serde_json::Value::Number(_) => match raw.parse::<f64>() {
+                    Ok(x) if x.is_finite() => {
+                        serde_json::from_str(raw).unwrap_or_else(|_| serde_json::Value::from(x))
+                    }
+                    _ => return Err(bad(format!("'{key}' takes a finite number"))),
+                },
+                serde_json::Value::Bool(_) => match raw {
+                    "true" => serde_json::Value::Bool(true),
+                    "false" => serde_json::Value::Bool(false),
+                    _ => return Err(bad(format!("'{key}' takes true or false"))),
+                },
+                serde_json::Value::String(_) => serde_json::Value::String(raw.to_string()),
+                _ => {
+                    return Err(bad(format!(
+                        "'{key}' is a group of settings; name one of its keys"
+                    )))
+                }
+            };
+        }
+        from_json_value(value).map_err(|message| Error::Config {
+            source_name: "--set".into(),
+            message,
+        })
+    }
+}
+
+/// Deserialises a setup, naming the key path of the first bad value.
+fn from_json_value(value: serde_json::Value) -> std::result::Result<Setup, String> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        format!("{path}: {}", e.into_inner())
+    })
+}
+
+/// TOML to JSON, refusing non-finite numbers (JSON cannot hold them) with the key's name.
+fn toml_to_json(v: toml::Value, path: &str) -> std::result::Result<serde_json::Value, String> {
+    use serde_json::Value as J;
+    Ok(match v {
+        toml::Value::String(s) => J::String(s),
+        toml::Value::Integer(i) => J::from(i),
+        toml::Value::Float(f) if f.is_finite() => J::from(f),
+        toml::Value::Float(f) => {
+            return Err(format!("invalid {path} = {f}: must be a finite number"))
+        }
+        toml::Value::Boolean(b) => J::Bool(b),
+        toml::Value::Datetime(d) => J::String(d.to_string()),
+        toml::Value::Array(a) => J::Array(
+            a.into_iter()
+                .enumerate()
+                .map(|(i, x)| toml_to_json(x, &format!("{path}[{i}]")))
+                .collect::<std::result::Result<_, _>>()?,
+        ),
+        toml::Value::Table(t) => {
+            let mut m = serde_json::Map::new();
+            for (k, x) in t {
+                let p = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                m.insert(k, toml_to_json(x, &p)?);
+            }
+            J::Object(m)
+        }
+    })
 }
 
 /// Deep-merges `patch` into `base`: objects key by key, everything else replaced. Ranges may
@@ -477,6 +560,28 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("t.toml") && e.contains("speed"), "{e}");
+    }
+
+    #[test]
+    fn overrides_by_dotted_key() {
+        let s = Setup::default()
+            .with_overrides(&["validation.mass_kg=900", "grid.insert_zero_ax=false"])
+            .unwrap();
+        assert_eq!(s.validation.mass_kg, 900.0);
+        assert!(!s.grid.insert_zero_ax);
+        for bad in [
+            "validation.mass=1",
+            "validation.mass_kg=NaN",
+            "validation=3",
+            "grid.insert_zero_ax=1",
+            "x",
+        ] {
+            let e = Setup::default()
+                .with_overrides(&[bad])
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(bad), "{bad}: {e}");
+        }
     }
 
     #[test]

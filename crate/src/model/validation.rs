@@ -281,3 +281,41 @@ mod tests {
         assert_eq!(p.analytic_ay_max(-22.01), None);
     }
 }
+
+#[cfg(test)]
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn stepped(v: f64, delta: f64, torque: f64) -> Outputs {
+        let mut m = PointMassValidation::new(ValidationParams::default()).unwrap();
+        m.reset(&InitialState {
+            v_x_mps: v,
+            wheel_speed_radps: [v / 0.3; 4],
+        });
+        m.set_inputs(&Inputs {
+            steering_rad: delta,
+            wheel_torque_nm: [torque; 4],
+            ext_force_x_n: 0.0,
+            ext_force_z_n: 0.0,
+        });
+        m.step(0.004);
+        m.outputs()
+    }
+
+    proptest! {
+        /// Mirrored steering mirrors a_y and the yaw rate; the combined acceleration never
+        /// leaves the circle; everything stays finite.
+        #[test]
+        fn mirror_symmetry_and_the_circle(v in 1.5f64..90.0, delta in -0.6f64..0.6, torque in -8000.0f64..8000.0) {
+            let left = stepped(v, delta, torque);
+            let right = stepped(v, -delta, torque);
+            prop_assert_eq!(left.a_y_mps2, -right.a_y_mps2);
+            prop_assert_eq!(left.yaw_rate_radps, -right.yaw_rate_radps);
+            prop_assert_eq!(left.a_x_mps2, right.a_x_mps2);
+            let fx = (4.0 * torque / 0.3).clamp(-20.0 * 782.0, 20.0 * 782.0) / 782.0;
+            prop_assert!(fx * fx + left.a_y_mps2 * left.a_y_mps2 <= 400.0 * (1.0 + 1e-12));
+            prop_assert!(left.v_x_mps.is_finite() && left.a_y_mps2.is_finite());
+        }
+    }
+}

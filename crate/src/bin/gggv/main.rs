@@ -157,34 +157,9 @@ fn load_setup(c: &Common) -> Result<Setup, String> {
         setup.maneuver.dt_s = parse_number("--dt", dt)?;
     }
     if !c.sets.is_empty() {
-        setup = apply_sets(setup, &c.sets)?;
+        setup = setup.with_overrides(&c.sets).map_err(err)?;
     }
     Ok(setup)
-}
-
-/// Applies `--set key=value` overrides by their dotted key in the setup.
-fn apply_sets(setup: Setup, sets: &[String]) -> Result<Setup, String> {
-    let mut value = serde_json::to_value(&setup).map_err(err)?;
-    for s in sets {
-        let (key, raw) = s
-            .split_once('=')
-            .ok_or_else(|| format!("invalid --set '{s}': expected KEY=VALUE"))?;
-        let mut slot = &mut value;
-        for part in key.split('.') {
-            slot = slot
-                .get_mut(part)
-                .ok_or_else(|| format!("invalid --set '{s}': there is no setting '{key}'"))?;
-        }
-        let parsed = serde_json::from_str::<serde_json::Value>(raw)
-            .unwrap_or_else(|_| serde_json::Value::String(raw.to_string()));
-        if slot.is_object() || std::mem::discriminant(slot) != std::mem::discriminant(&parsed) {
-            return Err(format!(
-                "invalid --set '{s}': '{key}' takes a value like {slot}"
-            ));
-        }
-        *slot = parsed;
-    }
-    serde_json::from_value(value).map_err(|e| format!("invalid --set: {e}"))
 }
 
 fn parse_number(name: &str, text: &str) -> Result<f64, String> {

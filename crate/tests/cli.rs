@@ -1,0 +1,301 @@
+//! The `gggv` command line, as a user (and the checks outside the project) call it.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const HEADER: &str =
+    "gz_mps2,v_mps,ax_mps2,ay_max_mps2,ay_body_mps2,beta_rad,kappa_mps2_per_rad,status,steps,simulated_s";
+
+fn gggv(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gggv"))
+        .args(args)
+        .output()
+        .expect("gggv runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gggv-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn assert_ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// Exit code 2 and a message on stderr that contains every one of `words`.
+fn assert_refused(args: &[&str], words: &[&str]) {
+    let o = gggv(args);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{args:?} should be refused; stderr: {stderr}"
+    );
+    for w in words {
+        assert!(stderr.contains(w), "{args:?}: stderr lacks '{w}': {stderr}");
+    }
+}
+
+#[test]
+fn sweep_writes_the_exact_header_and_grid_order() {
+    let out = temp_dir("header");
+    let o = gggv(&[
+        "sweep",
+        "--model",
+        "validation",
+        "--v",
+        "40",
+        "--gz",
+        "9.81",
+        "--ax",
+        "-30:20:3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ok(&o);
+    let csv = read(&out.join("gggv.csv"));
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], HEADER);
+    // −30, −5, 0 (inserted), 20: −30 and 20 are outside −22 ≤ a_x ≤ 18.
+    assert_eq!(lines.len(), 5);
+    assert!(
+        lines[1].starts_with("9.81,40,-30,,,,,infeasible,"),
+        "{}",
+        lines[1]
+    );
+    assert!(
+        lines[3].starts_with("9.81,40,0,19.8997487421"),
+        "{}",
+        lines[3]
+    );
+    assert!(lines[4].contains(",infeasible,"));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("4 runs: 2 feasible"), "{stdout}");
+    assert!(out.join("gggv.json").exists());
+}
+
+#[test]
+fn single_run_is_the_analytic_value_and_writes_a_time_series() {
+    let out = temp_dir("run");
+    let o = gggv(&[
+        "run",
+        "--model",
+        "validation",
+        "--v",
+        "40",
+        "--gz",
+        "9.81",
+        "--ax",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ok(&o);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let ay: f64 = stdout
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("ay_max (a_y cosβ − a_x sinβ) = "))
+        .and_then(|l| l.strip_suffix(" m/s²"))
+        .expect("ay_max line")
+        .parse()
+        .unwrap();
+    assert!((ay - 396f64.sqrt()).abs() < 1e-9, "{ay}");
+    let ts = read(&out.join("timeseries.csv"));
+    let header = ts.lines().next().unwrap();
+    assert!(header.starts_with(
+        "t_s,phase,delta_rad,v_mps,ax_mps2,ay_mps2,yaw_rate_radps,beta_rad,torque_nm"
+    ));
+    for phase in ["settle", "step_test", "ramp", "stopped"] {
+        assert!(ts.contains(&format!(",{phase},")), "no {phase} rows");
+    }
+}
+
+#[test]
+fn csv_is_byte_identical_for_one_and_two_threads() {
+    let (a, b) = (temp_dir("t1"), temp_dir("t2"));
+    for (dir, n) in [(&a, "1"), (&b, "2")] {
+        assert_ok(&gggv(&[
+            "sweep",
+            "--model",
+            "validation",
+            "--ax",
+            "-25:19:9",
+            "--threads",
+            n,
+            "--out",
+            dir.to_str().unwrap(),
+        ]));
+    }
+    assert_eq!(read(&a.join("gggv.csv")), read(&b.join("gggv.csv")));
+}
+
+#[test]
+fn config_reproduces_a_json_result_and_reads_toml() {
+    let (a, b, c) = (temp_dir("cfg-a"), temp_dir("cfg-b"), temp_dir("cfg-c"));
+    assert_ok(&gggv(&[
+        "sweep",
+        "--model",
+        "validation",
+        "--v",
+        "35",
+        "--gz",
+        "9.81",
+        "--ax",
+        "-10:10:4",
+        "--set",
+        "validation.mass_kg=900",
+        "--out",
+        a.to_str().unwrap(),
+    ]));
+    let json = a.join("gggv.json");
+    assert_ok(&gggv(&[
+        "sweep",
+        "--config",
+        json.to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+    ]));
+    assert_eq!(read(&a.join("gggv.csv")), read(&b.join("gggv.csv")));
+
+    std::fs::create_dir_all(&c).unwrap();
+    let toml = c.join("setup.toml");
+    std::fs::write(
+        &toml,
+        "model = \"validation\"\n[grid]\nv = \"35\"\ngz = \"9.81\"\nax = \"-10:10:4\"\n[validation]\nmass_kg = 900.0\n",
+    )
+    .unwrap();
+    assert_ok(&gggv(&[
+        "sweep",
+        "--config",
+        toml.to_str().unwrap(),
+        "--out",
+        c.to_str().unwrap(),
+    ]));
+    assert_eq!(read(&a.join("gggv.csv")), read(&c.join("gggv.csv")));
+}
+
+#[test]
+fn bad_input_is_refused_with_exit_code_2_naming_the_field() {
+    let out = temp_dir("bad");
+    let o = out.to_str().unwrap();
+    let sweep = |extra: &[&'static str]| -> Vec<String> {
+        let mut v: Vec<String> = ["sweep", "--model", "validation"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v.push("--out".into());
+        v.push(o.to_string());
+        v
+    };
+    let check = |args: Vec<String>, words: &[&str]| {
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        assert_refused(&refs, words);
+    };
+    check(
+        sweep(&["--set", "validation.mass_kg=-782"]),
+        &["validation.mass_kg", "-782", "> 0"],
+    );
+    check(
+        sweep(&["--set", "validation.mass_kg=NaN"]),
+        &["validation.mass_kg", "finite"],
+    );
+    check(
+        sweep(&["--v", "50:30:3"]),
+        &["--v", "50:30:3", "min must not be greater than max"],
+    );
+    check(sweep(&["--ax", "nan:1:3"]), &["--ax", "nan:1:3", "finite"]);
+    check(sweep(&["--dt", "-0.004"]), &["maneuver.dt_s", "-0.004"]);
+    check(
+        sweep(&["--ax", "-30:20:0"]),
+        &["--ax", "count must be >= 1"],
+    );
+    check(
+        sweep(&["--v", "10:90:1000", "--ax", "-30:20:1001"]),
+        &["grid", "at most 1000000 runs"],
+    );
+    check(sweep(&["--threads", "0"]), &["--threads"]);
+    assert_refused(
+        &["sweep", "--model", "warp-drive", "--out", o],
+        &["model", "warp-drive", "validation"],
+    );
+    assert_refused(
+        &["sweep", "--config", "/nonexistent/setup.toml", "--out", o],
+        &["--config", "/nonexistent/setup.toml"],
+    );
+    assert_refused(
+        &["run", "--model", "validation", "--v", "nan", "--out", o],
+        &["--v", "nan"],
+    );
+
+    std::fs::create_dir_all(&out).unwrap();
+    let bad_toml = out.join("bad.toml");
+    std::fs::write(&bad_toml, "[grid\nv = 3").unwrap();
+    assert_refused(
+        &["sweep", "--config", bad_toml.to_str().unwrap(), "--out", o],
+        &["bad.toml", "invalid TOML"],
+    );
+    let unknown = out.join("unknown.toml");
+    std::fs::write(&unknown, "[maneuver]\nsettle_speed = 1.0\n").unwrap();
+    assert_refused(
+        &["sweep", "--config", unknown.to_str().unwrap(), "--out", o],
+        &["unknown.toml", "settle_speed"],
+    );
+
+    // A file where the output directory should be.
+    let file = out.join("not-a-dir");
+    std::fs::write(&file, "x").unwrap();
+    assert_refused(
+        &[
+            "sweep",
+            "--model",
+            "validation",
+            "--v",
+            "40",
+            "--gz",
+            "9.81",
+            "--ax",
+            "0",
+            "--out",
+            file.to_str().unwrap(),
+        ],
+        &["--out"],
+    );
+}
+
+#[test]
+fn help_explains_units() {
+    let o = gggv(&["sweep", "--help"]);
+    assert_ok(&o);
+    let help = String::from_utf8_lossy(&o.stdout);
+    for w in [
+        "[m/s]",
+        "[m/s²]",
+        "min:max:count",
+        "--threads",
+        "--config",
+        "--procedure",
+    ] {
+        assert!(help.contains(w), "sweep --help lacks {w}");
+    }
+}
+
+#[test]
+fn bench_json_has_the_documented_keys_and_nothing_else() {
+    let o = gggv(&["bench", "--json"]);
+    assert_ok(&o);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let v: serde_json::Value = serde_json::from_str(stdout.trim()).expect("one JSON object");
+    assert!(v["us_per_step"]["validation"].as_f64().unwrap() > 0.0);
+    assert!(v["validation_sweep_cpu_s"]["threads_1"].as_f64().unwrap() > 0.0);
+    assert!(v["validation_sweep_cpu_s"]["threads_all"].as_f64().unwrap() > 0.0);
+}
