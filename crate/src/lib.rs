@@ -31,6 +31,7 @@ pub mod maneuver;
 pub mod model;
 pub mod num;
 pub mod setup;
+pub mod share;
 pub mod sweep;
 
 pub use error::{Error, Result};

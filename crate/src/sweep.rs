@@ -114,25 +114,92 @@ pub fn run_single(setup: &Setup, target: &Target) -> Result<(RunResult, TimeSeri
     Ok((result, ts))
 }
 
+/// A sweep ready to run: setup checked, grid expanded, model built. The browser runs it in
+/// batches (to post results and honour cancel between them); [`run`] runs it whole.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    setup: Setup,
+    grid: GridValues,
+    model: PreparedModel,
+}
+
+impl Prepared {
+    /// Checks `setup` and prepares its sweep.
+    pub fn new(setup: &Setup) -> Result<Self> {
+        setup.validate()?;
+        Ok(Self {
+            setup: setup.clone(),
+            grid: setup.grid.values()?,
+            model: PreparedModel::new(setup)?,
+        })
+    }
+
+    /// The setup.
+    pub fn setup(&self) -> &Setup {
+        &self.setup
+    }
+
+    /// The grid's values.
+    pub fn grid(&self) -> &GridValues {
+        &self.grid
+    }
+
+    /// Number of runs.
+    pub fn len(&self) -> usize {
+        self.grid.len()
+    }
+
+    /// Whether there is nothing to run (never, for a validated grid).
+    pub fn is_empty(&self) -> bool {
+        self.grid.is_empty()
+    }
+
+    /// Runs grid index `index`, recording its time series when `record` is given.
+    pub fn run_one(
+        &self,
+        index: usize,
+        record: Option<&mut TimeSeries>,
+        cancel: Option<&AtomicBool>,
+    ) -> RunResult {
+        self.model
+            .run(&self.setup, &self.grid.target(index), record, cancel)
+    }
+
+    /// Runs the grid indices in `range` in parallel on rayon's current pool; results in
+    /// index order.
+    pub fn run_range(&self, range: std::ops::Range<usize>, hooks: &Hooks) -> Vec<RunResult> {
+        let done = AtomicUsize::new(range.start);
+        let total = self.len();
+        range
+            .into_par_iter()
+            .map(|index| {
+                let result = self.run_one(index, None, hooks.cancel);
+                if let Some(f) = hooks.on_result {
+                    f(index, &result);
+                }
+                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                if let Some(f) = hooks.progress {
+                    f(n, total);
+                }
+                result
+            })
+            .collect()
+    }
+
+    /// Wraps all results (in grid order) into a [`SweepResult`].
+    pub fn finish(self, runs: Vec<RunResult>) -> SweepResult {
+        SweepResult {
+            setup: self.setup,
+            grid: self.grid,
+            runs,
+        }
+    }
+}
+
 /// Runs the whole grid of `setup`.
 pub fn run(setup: &Setup, hooks: &Hooks) -> Result<SweepResult> {
-    setup.validate()?;
-    let grid = setup.grid.values()?;
-    let model = PreparedModel::new(setup)?;
-    let total = grid.len();
-    let done = AtomicUsize::new(0);
-    let one = |index: usize| {
-        let result = model.run(setup, &grid.target(index), None, hooks.cancel);
-        if let Some(f) = hooks.on_result {
-            f(index, &result);
-        }
-        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-        if let Some(f) = hooks.progress {
-            f(n, total);
-        }
-        result
-    };
-    let all = || -> Vec<RunResult> { (0..total).into_par_iter().map(one).collect() };
+    let prepared = Prepared::new(setup)?;
+    let all = || prepared.run_range(0..prepared.len(), hooks);
     let runs = match hooks.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n)
@@ -146,9 +213,5 @@ pub fn run(setup: &Setup, hooks: &Hooks) -> Result<SweepResult> {
     if hooks.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
         return Err(Error::Cancelled);
     }
-    Ok(SweepResult {
-        setup: setup.clone(),
-        grid,
-        runs,
-    })
+    Ok(prepared.finish(runs))
 }

@@ -1,0 +1,79 @@
+// Chart glue: draws the Rust charts (plotters) on the page's canvases, turns mouse positions
+// into data points, and downloads each chart as PNG or SVG.
+
+export const STATUS = ['understeer', 'oversteer', 'infeasible', 'failed'];
+
+/** Data coordinates of a mouse event on a canvas drawn with `mapping`. */
+export function toData(canvas, mapping, event) {
+  const r = canvas.getBoundingClientRect();
+  const px = ((event.clientX - r.left) * canvas.width) / r.width;
+  const py = ((event.clientY - r.top) * canvas.height) / r.height;
+  const fx = (px - mapping.left) / (mapping.right - mapping.left);
+  const fy = (py - mapping.top) / (mapping.bottom - mapping.top);
+  return {
+    inside: fx >= 0 && fx <= 1 && fy >= 0 && fy <= 1,
+    x: mapping.x[0] + fx * (mapping.x[1] - mapping.x[0]),
+    y: mapping.y[1] - fy * (mapping.y[1] - mapping.y[0]),
+    fx,
+    fy,
+  };
+}
+
+/** Index of the record nearest to (x, y) in plot fractions, among indices `candidates`. */
+export function nearest(candidates, point, mapping, xOf, yOf) {
+  const sx = mapping.x[1] - mapping.x[0];
+  const sy = mapping.y[1] - mapping.y[0];
+  let best = -1;
+  let bestD = Infinity;
+  for (const i of candidates) {
+    const dx = (xOf(i) - point.x) / sx;
+    const dy = (yOf(i) - point.y) / sy;
+    const d = dx * dx + dy * dy;
+    if (d < bestD) {
+      bestD = d;
+      best = i;
+    }
+  }
+  return bestD < 0.003 ? best : -1;
+}
+
+function download(href, name) {
+  const a = document.createElement('a');
+  a.href = href;
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+}
+
+/** Wires the PNG and SVG buttons of a chart card. `svg()` returns the SVG text. */
+export function wireDownloads(card, canvas, name, svg) {
+  card.querySelector('.png')?.addEventListener('click', () => download(canvas.toDataURL('image/png'), `${name}.png`));
+  card.querySelector('.svg')?.addEventListener('click', () => {
+    const url = URL.createObjectURL(new Blob([svg()], { type: 'image/svg+xml' }));
+    download(url, `${name}.svg`);
+    setTimeout(() => URL.revokeObjectURL(url), 10_000);
+  });
+}
+
+/** Plain explanations of the phases of one run, for teaching. */
+export const PHASES = [
+  ['settle', 'Settle', 'The external forces F_x,ext = −m·a_x and F_z,ext = −m·(g̃ − 9.81) ramp in while the speed PID holds v. The tires now carry the loads of the target accelerations, but the car does not speed up or slow down.'],
+  ['step_test', 'Gain test', 'On the settled car a small steering step Δδ is applied and held. The lateral acceleration it produces gives the gain κ = Δa_y/Δδ, which sets the ramp rate δ̇ = (1 m/s³)/κ: slow enough to stay quasi-steady.'],
+  ['step_return', 'Return (reference)', 'The reference procedure steers back to straight and waits for a_y to decay before ramping.'],
+  ['wait_ramp', 'Wait', 'κ is known; the ramp starts on the next settled, calm sample.'],
+  ['ramp', 'Ramp', 'The steering rises at δ̇, so a_y rises at about 1 m/s³. The run watches for the understeer peak (a_y stops rising) and for open-loop instability (the yaw rate departs from a_y·cosβ/v).'],
+  ['stopped', 'Stop', 'The run ends and its limit sample is taken: the a_y peak (understeer) or the last stable sample before the instability (oversteer), corrected for side slip.'],
+];
+
+export const STOP_REASONS = {
+  peak_found: 'a_y had not risen for 2 s: the understeer peak was found',
+  instability: 'the yaw error exceeded its threshold: open-loop instability (oversteer)',
+  steering_limit: 'the steering request passed its limit',
+  speed_lost: 'the car could not hold its speed: the target is beyond what the tires can do',
+  time_limit: 'the time limit was reached',
+  kappa_not_positive: 'the gain test gave κ ≤ 0, so no ramp rate could be set',
+  non_finite: 'the model diverged (values became non-finite)',
+  no_stable_sample: 'no stable sample preceded the instability',
+  cancelled: 'the run was cancelled',
+};

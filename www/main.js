@@ -1,0 +1,443 @@
+// The gggv page: editor, sweep in a worker, charts, single-run inspector, share links.
+//
+// For tests: document.body.dataset.state is 'idle', 'running', 'done' or 'error' once the page
+// is ready; #run starts a sweep, #cancel stops it; #download-csv / #download-json hold the
+// files once it is done; location.hash is always the share link of the current setup.
+
+import init, * as W from './pkg-st/gggv_web.js';
+import { Editor } from './editor.js';
+import { PHASES, STATUS, STOP_REASONS, nearest, toData, wireDownloads } from './charts.js';
+
+const $ = (id) => document.getElementById(id);
+const STRIDE = 10; // values per run record (gggv-web RECORD_STRIDE)
+
+const app = {
+  setup: null, // the current, valid setup
+  defaults: null,
+  view: { gz_index: 0, v_index: 0, overlay_speeds: false },
+  records: new Float64Array(0),
+  grid: null, // {gz, v, ax} of the records
+  recordsSetup: null, // the setup the records belong to
+  sweepId: 0,
+  running: false,
+  started: 0,
+  done: 0,
+  mappings: {},
+  highlight: null,
+  yaw: 0.6,
+  pitch: 0.35,
+  worker: null,
+  mode: null,
+};
+
+function setState(state) {
+  document.body.dataset.state = state;
+}
+
+function message(text, kind = 'error') {
+  const m = $('message');
+  m.textContent = text;
+  m.className = kind;
+  m.hidden = !text;
+}
+
+// ---------------------------------------------------------------- worker and mode
+
+function chooseMode() {
+  const params = new URLSearchParams(location.search);
+  const cores = navigator.hardwareConcurrency || 1;
+  const asked = params.get('threads');
+  const threads = Math.max(1, Math.min(cores, asked ? Number(asked) || 1 : cores));
+  if (asked === '0') return { mode: 'single', threads: 1, why: 'threads=0 was asked for in the address' };
+  if (!self.crossOriginIsolated || typeof SharedArrayBuffer === 'undefined') {
+    return { mode: 'single', threads: 1, why: 'the page is not cross-origin isolated (no COOP/COEP headers), so the browser gives no shared memory' };
+  }
+  return { mode: 'threads', threads, why: '' };
+}
+
+function startWorker() {
+  const { mode, threads, why } = chooseMode();
+  return new Promise((resolve, reject) => {
+    const worker = new Worker(new URL('./sweep-worker.js', import.meta.url), { type: 'module' });
+    worker.onerror = (e) => reject(new Error(`the sweep worker failed to start: ${e.message ?? e}`));
+    worker.onmessage = (e) => {
+      if (e.data.type === 'ready') {
+        worker.onmessage = onWorkerMessage;
+        app.mode = e.data;
+        $('mode').textContent = e.data.mode === 'threads' ? `${e.data.threads} threads (web workers)` : `single-threaded: ${why}`;
+        $('mode').title = e.data.mode === 'threads' ? 'The sweep runs on a rayon thread pool in web workers.' : why;
+        resolve(worker);
+      } else if (e.data.type === 'error') {
+        reject(new Error(e.data.message));
+      }
+    };
+    worker.postMessage({ type: 'init', mode, threads });
+  });
+}
+
+function onWorkerMessage(e) {
+  const m = e.data;
+  if (m.id !== undefined && m.id !== app.sweepId && m.type !== 'single') return; // a cancelled sweep
+  switch (m.type) {
+    case 'started':
+      app.grid = m.grid;
+      app.records = new Float64Array(m.runs * STRIDE).fill(NaN);
+      app.total = m.runs;
+      fillSelects();
+      break;
+    case 'batch':
+      app.records.set(m.records, m.start * STRIDE);
+      app.done += m.records.length / STRIDE;
+      progress();
+      scheduleDraw();
+      break;
+    case 'done':
+      finish(m);
+      break;
+    case 'cancelled':
+      app.running = false;
+      buttons();
+      message(`Sweep cancelled after ${m.done} of ${app.total} runs.`, 'info');
+      setState('idle');
+      break;
+    case 'single':
+      showSingle(m);
+      break;
+    case 'error':
+      app.running = false;
+      buttons();
+      message(m.message);
+      setState('error');
+      break;
+  }
+}
+
+// ---------------------------------------------------------------- editor and share link
+
+const editor = new Editor($('params'), {
+  onChange: (setup, parseErrors) => edited(setup, parseErrors),
+  onProcedure: (procedure) => {
+    const fresh = JSON.parse(W.defaultSetup(app.setup.model, procedure));
+    const setup = { ...editor.setup, maneuver: fresh.maneuver };
+    app.defaults = fresh;
+    editor.render(setup, fresh);
+    edited(setup, new Map());
+  },
+});
+
+function edited(setup, parseErrors) {
+  const errors = new Map();
+  for (const [path, msg] of parseErrors) errors.set(path.split('.').slice(0, 2).join('.'), msg);
+  let ok = errors.size === 0;
+  if (ok) {
+    const check = JSON.parse(W.checkSetup(JSON.stringify(setup)));
+    if (!check.ok) {
+      ok = false;
+      errors.set(check.field ?? '', check.message);
+      if (!check.field || !document.querySelector(`[data-field="${check.field}"]`)) message(check.message);
+    } else {
+      $('run-count').textContent = `${check.runs} runs`;
+    }
+  }
+  editor.showErrors(errors);
+  $('run').disabled = !ok || app.running;
+  $('run').title = ok ? '' : 'Fix the marked fields first.';
+  if (ok) {
+    app.setup = setup;
+    if ($('message').className === 'error') message('');
+    updateHash();
+  }
+  app.valid = ok;
+}
+
+function updateHash() {
+  try {
+    const fragment = W.encodeShare(JSON.stringify(app.setup), JSON.stringify(app.view));
+    history.replaceState(null, '', `#${fragment}`);
+  } catch (e) {
+    message(`cannot make a share link: ${e.message}`);
+  }
+}
+
+function loadModel(model, procedure = 'gggv') {
+  app.defaults = JSON.parse(W.defaultSetup(model, procedure));
+  return structuredClone(app.defaults);
+}
+
+function applySetup(setup) {
+  app.defaults = JSON.parse(W.defaultSetup(setup.model, setup.maneuver.procedure));
+  $('model').value = setup.model;
+  editor.render(setup, app.defaults);
+  edited(setup, new Map());
+}
+
+// ---------------------------------------------------------------- sweep
+
+function run() {
+  if (!app.valid || app.running) return;
+  app.sweepId += 1;
+  app.running = true;
+  app.done = 0;
+  app.started = performance.now();
+  app.recordsSetup = structuredClone(app.setup);
+  app.highlight = null;
+  for (const id of ['download-csv', 'download-json']) {
+    const a = $(id);
+    if (a.href.startsWith('blob:')) URL.revokeObjectURL(a.href);
+    a.removeAttribute('href');
+    a.classList.add('disabled');
+  }
+  setState('running');
+  message('');
+  buttons();
+  progress();
+  app.worker.postMessage({ type: 'sweep', id: app.sweepId, setup: JSON.stringify(app.setup) });
+}
+
+function cancel() {
+  if (!app.running) return;
+  app.worker.postMessage({ type: 'cancel', id: app.sweepId });
+}
+
+function finish(m) {
+  app.running = false;
+  const link = (id, text, type) => {
+    const a = $(id);
+    a.href = URL.createObjectURL(new Blob([text], { type }));
+    a.classList.remove('disabled');
+  };
+  link('download-csv', m.csv, 'text/csv');
+  link('download-json', m.json, 'application/json');
+  const s = JSON.parse(m.json).summary;
+  $('summary').textContent = `${s.runs} runs: ${s.understeer + s.oversteer} feasible (${s.understeer} understeer, ${s.oversteer} oversteer), ${s.infeasible} infeasible, ${s.failed} failed · computed in ${(m.computeMs / 1000).toFixed(2)} s in the worker`;
+  $('summary').dataset.computeMs = m.computeMs;
+  buttons();
+  progress();
+  drawAll();
+  setState('done');
+}
+
+function buttons() {
+  $('run').disabled = app.running || !app.valid;
+  $('cancel').disabled = !app.running;
+}
+
+function progress() {
+  const total = app.total ?? 0;
+  const bar = $('progress-bar');
+  bar.max = Math.max(total, 1);
+  bar.value = app.done;
+  const elapsed = (performance.now() - app.started) / 1000;
+  const left = app.done > 0 && app.running ? (elapsed * (total - app.done)) / app.done : 0;
+  $('progress-text').textContent = app.running
+    ? `${app.done} / ${total} runs · ${elapsed.toFixed(1)} s elapsed · ~${left.toFixed(1)} s left`
+    : total
+      ? `${app.done} / ${total} runs`
+      : '';
+}
+
+// ---------------------------------------------------------------- charts
+
+let drawPending = false;
+function scheduleDraw() {
+  if (drawPending) return;
+  drawPending = true;
+  requestAnimationFrame(() => {
+    drawPending = false;
+    drawAll();
+  });
+}
+
+function fillSelects() {
+  const fill = (sel, values, unit, index) => {
+    sel.replaceChildren(...values.map((v, i) => new Option(`${v} ${unit}`, i)));
+    sel.value = Math.min(index, values.length - 1);
+  };
+  fill($('select-gz'), app.grid.gz, 'm/s²', app.view.gz_index);
+  fill($('select-v'), app.grid.v, 'm/s', app.view.v_index);
+  $('overlay').checked = app.view.overlay_speeds;
+}
+
+function ggOptions() {
+  const gz = app.grid.gz[Number($('select-gz').value) || 0];
+  const speeds = $('overlay').checked ? app.grid.v : [app.grid.v[Number($('select-v').value) || 0]];
+  const s = app.recordsSetup;
+  const circle = s.model === 'validation' ? [s.validation.a_max_mps2, s.validation.drag_mps2] : null;
+  return { gz, speeds, circle };
+}
+
+function drawAll() {
+  if (!app.grid) return;
+  try {
+    const gg = ggOptions();
+    app.mappings.gg = JSON.parse(W.drawGg($('chart-gg'), app.records, JSON.stringify(gg)));
+    app.mappings.kappa = JSON.parse(W.drawKappa($('chart-kappa'), app.records, JSON.stringify({ gz: gg.gz, highlight: app.highlight })));
+    W.drawSurface($('chart-3d'), app.records, JSON.stringify({ gz: gg.gz, yaw: app.yaw, pitch: app.pitch }));
+  } catch (e) {
+    message(`cannot draw: ${e.message}`);
+  }
+}
+
+const rec = (i, k) => app.records[i * STRIDE + k];
+
+function sliceIndices(allSpeeds) {
+  const gz = app.grid.gz[Number($('select-gz').value) || 0];
+  const speeds = allSpeeds || $('overlay').checked ? app.grid.v : [app.grid.v[Number($('select-v').value) || 0]];
+  const out = [];
+  for (let i = 0; i < app.records.length / STRIDE; i++) {
+    if (Number.isFinite(rec(i, 3)) && rec(i, 0) === gz && speeds.includes(rec(i, 1))) out.push(i);
+  }
+  return out;
+}
+
+function describe(i) {
+  const status = STATUS[rec(i, 3)];
+  const ay = rec(i, 4);
+  const k = rec(i, 7);
+  return `v = ${rec(i, 1)} m/s, g̃ = ${rec(i, 0)} m/s², a_x = ${rec(i, 2).toFixed(3)} m/s²: ${status}` +
+    (Number.isFinite(ay) ? `, a_y,max = ${ay.toFixed(4)} m/s²` : '') +
+    (Number.isFinite(k) ? `, κ = ${k.toFixed(2)} m/s²/rad` : '') +
+    `, ${rec(i, 8)} steps`;
+}
+
+function wireCharts() {
+  const gg = $('chart-gg');
+  const pickGg = (e) => {
+    const p = toData(gg, app.mappings.gg ?? {}, e);
+    if (!p.inside) return -1;
+    const ayOf = (i) => (Number.isFinite(rec(i, 4)) ? Math.sign(p.x || 1) * rec(i, 4) : 0);
+    return nearest(sliceIndices(false), p, app.mappings.gg, ayOf, (i) => rec(i, 2));
+  };
+  gg.addEventListener('mousemove', (e) => {
+    const i = pickGg(e);
+    $('gg-info').textContent = i >= 0 ? describe(i) : 'Hover a point for its numbers; click it to run it alone.';
+    gg.style.cursor = i >= 0 ? 'pointer' : 'default';
+  });
+  gg.addEventListener('click', (e) => {
+    const i = pickGg(e);
+    if (i >= 0) inspect(i);
+  });
+
+  const kc = $('chart-kappa');
+  const pickKappa = (e) => {
+    const p = toData(kc, app.mappings.kappa ?? {}, e);
+    if (!p.inside) return -1;
+    return nearest(sliceIndices(true).filter((i) => Number.isFinite(rec(i, 7))), p, app.mappings.kappa, (i) => rec(i, 2), (i) => rec(i, 7));
+  };
+  kc.addEventListener('mousemove', (e) => {
+    const i = pickKappa(e);
+    $('kappa-info').textContent = i >= 0 ? describe(i) : 'Hover a point for its numbers; click it to run it alone.';
+    kc.style.cursor = i >= 0 ? 'pointer' : 'default';
+  });
+  kc.addEventListener('click', (e) => {
+    const i = pickKappa(e);
+    if (i >= 0) inspect(i);
+  });
+
+  const c3 = $('chart-3d');
+  let drag = null;
+  c3.addEventListener('pointerdown', (e) => {
+    drag = { x: e.clientX, y: e.clientY, yaw: app.yaw, pitch: app.pitch };
+    c3.setPointerCapture(e.pointerId);
+  });
+  c3.addEventListener('pointermove', (e) => {
+    if (!drag) return;
+    app.yaw = drag.yaw + (e.clientX - drag.x) * 0.01;
+    app.pitch = Math.max(-1.5, Math.min(1.5, drag.pitch + (e.clientY - drag.y) * 0.01));
+    scheduleDraw();
+  });
+  c3.addEventListener('pointerup', () => (drag = null));
+
+  for (const id of ['select-gz', 'select-v', 'overlay']) {
+    $(id).addEventListener('change', () => {
+      app.view = { gz_index: Number($('select-gz').value) || 0, v_index: Number($('select-v').value) || 0, overlay_speeds: $('overlay').checked };
+      updateHash();
+      drawAll();
+    });
+  }
+
+  const svgOf = (fn, extra) => () => fn(app.records, JSON.stringify(extra()), 900, 680);
+  wireDownloads($('card-gg'), gg, 'gggv-slice', svgOf(W.svgGg, ggOptions));
+  wireDownloads($('card-kappa'), kc, 'gggv-kappa', svgOf(W.svgKappa, () => ({ gz: ggOptions().gz, highlight: app.highlight })));
+  wireDownloads($('card-3d'), c3, 'gggv-3d', svgOf(W.svgSurface, () => ({ gz: ggOptions().gz, yaw: app.yaw, pitch: app.pitch })));
+  wireDownloads($('card-run'), $('chart-run'), 'gggv-run', () => W.svgTimeSeries(app.single.flat, app.single.phase, 900, 900));
+}
+
+// ---------------------------------------------------------------- single-run inspector
+
+function inspect(index) {
+  app.highlight = index;
+  $('run-title').textContent = `Running ${describe(index)} …`;
+  app.worker.postMessage({ type: 'single', id: app.sweepId, index });
+  drawAll();
+}
+
+function showSingle(m) {
+  app.single = m;
+  const r = m.result;
+  const t = r.target;
+  $('card-run').hidden = false;
+  $('run-title').textContent = `One run: v = ${t.v_mps} m/s, g̃ = ${t.gz_mps2} m/s², a_x = ${t.ax_mps2} m/s² → ${r.status}` +
+    (r.ay_corr_mps2 != null ? `, a_y,max = ${r.ay_corr_mps2.toFixed(4)} m/s²` : '') +
+    (r.kappa_mps2_per_rad != null ? `, κ = ${r.kappa_mps2_per_rad.toFixed(2)} m/s²/rad` : '');
+  try {
+    W.drawTimeSeries($('chart-run'), m.flat, m.phase);
+  } catch (e) {
+    message(`cannot draw the run: ${e.message}`);
+  }
+  const present = new Set(m.phase);
+  const list = $('phase-notes');
+  list.replaceChildren();
+  PHASES.forEach(([key, title, text], code) => {
+    if (!present.has(code)) return;
+    const li = document.createElement('li');
+    li.className = `phase-${key}`;
+    const b = document.createElement('b');
+    b.textContent = `${title}. `;
+    li.append(b, key === 'stopped' ? `${text} This run stopped because ${STOP_REASONS[r.stop_reason] ?? r.stop_reason}.` : text);
+    list.append(li);
+  });
+  $('card-run').scrollIntoView({ behavior: 'smooth', block: 'nearest' });
+}
+
+// ---------------------------------------------------------------- start
+
+async function main() {
+  await init();
+  for (const name of W.modelNames()) $('model').append(new Option(name === 'validation' ? 'validation model (analytic circle)' : name, name));
+  $('model').addEventListener('change', () => applySetup(loadModel($('model').value)));
+  $('run').addEventListener('click', run);
+  $('cancel').addEventListener('click', cancel);
+  $('reset').addEventListener('click', () => applySetup(loadModel(app.setup?.model ?? 'validation')));
+  $('copy-link').addEventListener('click', async () => {
+    try {
+      await navigator.clipboard.writeText(location.href);
+      message('Link copied: it opens this exact setup.', 'info');
+    } catch {
+      message(`Copy this link: ${location.href}`, 'info');
+    }
+  });
+  wireCharts();
+
+  let setup = loadModel('validation');
+  let autorun = true;
+  if (location.hash.length > 1) {
+    try {
+      const shared = JSON.parse(W.decodeShare(location.hash));
+      setup = shared.setup;
+      app.view = shared.view;
+    } catch (e) {
+      message(`This link could not be opened: ${e.message}. Showing the defaults instead.`);
+      autorun = true;
+    }
+  }
+  applySetup(setup);
+  app.worker = await startWorker();
+  setState('idle');
+  if (autorun && app.valid) run();
+}
+
+main().catch((e) => {
+  message(`The page could not start: ${e.message ?? e}`);
+  setState('error');
+});

@@ -1,0 +1,250 @@
+//! The page's charts, each written once over any plotters `DrawingBackend`: drawn on a page
+//! canvas and, for downloads, into an SVG string. Each returns the mapping between its plot
+//! area and data coordinates, so the page can turn a mouse position into a data point.
+
+mod gg;
+mod kappa;
+mod surface;
+mod timeseries;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use serde::{Deserialize, Serialize};
+use wasm_bindgen::prelude::*;
+
+use crate::records::RECORD_STRIDE;
+
+/// A run as the charts see it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RunPoint {
+    pub gz: f64,
+    pub v: f64,
+    pub ax: f64,
+    /// 0 understeer, 1 oversteer, 2 infeasible, 3 failed.
+    pub status: u8,
+    pub ay: f64,
+    pub kappa: f64,
+}
+
+impl RunPoint {
+    pub fn feasible(&self) -> bool {
+        self.status <= 1 && self.ay.is_finite()
+    }
+}
+
+/// The finished runs among `records` (unfinished ones have a NaN status).
+pub(crate) fn parse_records(records: &[f64]) -> Vec<RunPoint> {
+    records
+        .chunks_exact(RECORD_STRIDE)
+        .filter(|r| r[3].is_finite())
+        .map(|r| RunPoint {
+            gz: r[0],
+            v: r[1],
+            ax: r[2],
+            status: r[3] as u8,
+            ay: r[4],
+            kappa: r[7],
+        })
+        .collect()
+}
+
+/// Plot area in canvas pixels and the data range it shows.
+#[derive(Clone, Debug, Default, Serialize)]
+pub(crate) struct Mapping {
+    pub left: i32,
+    pub top: i32,
+    pub right: i32,
+    pub bottom: i32,
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+}
+
+/// One colour per speed (colour-blind-friendly order).
+pub(crate) fn series_color(i: usize) -> RGBColor {
+    const COLORS: [RGBColor; 8] = [
+        RGBColor(0, 114, 178),
+        RGBColor(213, 94, 0),
+        RGBColor(0, 158, 115),
+        RGBColor(204, 121, 167),
+        RGBColor(86, 180, 233),
+        RGBColor(230, 159, 0),
+        RGBColor(120, 120, 120),
+        RGBColor(240, 228, 66),
+    ];
+    COLORS[i % COLORS.len()]
+}
+
+/// Margin added around a data range so markers are not cut.
+pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
+    let (lo, hi) = if lo.is_finite() && hi.is_finite() && hi > lo {
+        (lo, hi)
+    } else {
+        (-1.0, 1.0)
+    };
+    let pad = 0.06 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+type DrawResult<T> = Result<T, String>;
+
+fn draw_error<E: std::fmt::Debug>(e: E) -> String {
+    format!("cannot draw the chart: {e:?}")
+}
+
+/// Options of the g-g slice.
+#[derive(Clone, Debug, Deserialize)]
+pub(crate) struct GgOptions {
+    /// The g̃ of the slice [m/s²].
+    pub gz: f64,
+    /// Speeds to draw (one, or all for the overlay) [m/s].
+    pub speeds: Vec<f64>,
+    /// The analytic circle (a_max, drag) of the validation model, when it applies.
+    pub circle: Option<[f64; 2]>,
+}
+
+/// Options of the κ inspector.
+#[derive(Clone, Debug, Deserialize)]
+pub(crate) struct KappaOptions {
+    /// The g̃ whose speeds are shown [m/s²].
+    pub gz: f64,
+    /// Index of the highlighted run among all records, if any.
+    pub highlight: Option<usize>,
+}
+
+/// Options of the 3-D view.
+#[derive(Clone, Debug, Deserialize)]
+pub(crate) struct SurfaceOptions {
+    /// The g̃ shown [m/s²].
+    pub gz: f64,
+    /// Rotation about the vertical axis [rad].
+    pub yaw: f64,
+    /// Tilt [rad].
+    pub pitch: f64,
+}
+
+fn parse<T: for<'de> Deserialize<'de>>(json: &str, what: &str) -> Result<T, JsError> {
+    serde_json::from_str(json).map_err(|e| JsError::new(&format!("bad {what} options: {e}")))
+}
+
+fn canvas_area(
+    canvas: web_sys::HtmlCanvasElement,
+) -> Result<DrawingArea<CanvasBackend, Shift>, JsError> {
+    CanvasBackend::with_canvas_object(canvas)
+        .map(|b| b.into_drawing_area())
+        .ok_or_else(|| JsError::new("this browser gives no 2-D context for the chart canvas"))
+}
+
+/// Draws a chart on a canvas, returning its mapping as JSON.
+fn on_canvas<T: Serialize>(
+    canvas: web_sys::HtmlCanvasElement,
+    draw: impl FnOnce(DrawingArea<CanvasBackend, Shift>) -> DrawResult<T>,
+) -> Result<String, JsError> {
+    let area = canvas_area(canvas)?;
+    let mapping = draw(area).map_err(|e| JsError::new(&e))?;
+    Ok(serde_json::to_string(&mapping).expect("serialises"))
+}
+
+/// Draws a chart into an SVG document of `width × height` pixels.
+fn to_svg<T>(
+    width: u32,
+    height: u32,
+    draw: impl FnOnce(DrawingArea<SVGBackend<'_>, Shift>) -> DrawResult<T>,
+) -> Result<String, JsError> {
+    let mut svg = String::new();
+    {
+        let area = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        draw(area).map_err(|e| JsError::new(&e))?;
+    }
+    Ok(svg)
+}
+
+/// The g-g slice on a canvas.
+#[wasm_bindgen(js_name = drawGg)]
+pub fn draw_gg(
+    canvas: web_sys::HtmlCanvasElement,
+    records: &[f64],
+    options: &str,
+) -> Result<String, JsError> {
+    let o: GgOptions = parse(options, "g-g")?;
+    let runs = parse_records(records);
+    on_canvas(canvas, |a| gg::draw(a, &runs, &o))
+}
+
+/// The g-g slice as SVG.
+#[wasm_bindgen(js_name = svgGg)]
+pub fn svg_gg(records: &[f64], options: &str, width: u32, height: u32) -> Result<String, JsError> {
+    let o: GgOptions = parse(options, "g-g")?;
+    let runs = parse_records(records);
+    to_svg(width, height, |a| gg::draw(a, &runs, &o))
+}
+
+/// The κ inspector on a canvas.
+#[wasm_bindgen(js_name = drawKappa)]
+pub fn draw_kappa(
+    canvas: web_sys::HtmlCanvasElement,
+    records: &[f64],
+    options: &str,
+) -> Result<String, JsError> {
+    let o: KappaOptions = parse(options, "κ")?;
+    on_canvas(canvas, |a| kappa::draw(a, records, &o))
+}
+
+/// The κ inspector as SVG.
+#[wasm_bindgen(js_name = svgKappa)]
+pub fn svg_kappa(
+    records: &[f64],
+    options: &str,
+    width: u32,
+    height: u32,
+) -> Result<String, JsError> {
+    let o: KappaOptions = parse(options, "κ")?;
+    to_svg(width, height, |a| kappa::draw(a, records, &o))
+}
+
+/// The 3-D g-g-g-v view on a canvas.
+#[wasm_bindgen(js_name = drawSurface)]
+pub fn draw_surface(
+    canvas: web_sys::HtmlCanvasElement,
+    records: &[f64],
+    options: &str,
+) -> Result<String, JsError> {
+    let o: SurfaceOptions = parse(options, "3-D")?;
+    let runs = parse_records(records);
+    on_canvas(canvas, |a| surface::draw(a, &runs, &o))
+}
+
+/// The 3-D g-g-g-v view as SVG.
+#[wasm_bindgen(js_name = svgSurface)]
+pub fn svg_surface(
+    records: &[f64],
+    options: &str,
+    width: u32,
+    height: u32,
+) -> Result<String, JsError> {
+    let o: SurfaceOptions = parse(options, "3-D")?;
+    let runs = parse_records(records);
+    to_svg(width, height, |a| surface::draw(a, &runs, &o))
+}
+
+/// A single run's time series on a canvas: `columns` is `SingleRun.flat()` (the columns of
+/// `SingleRun.columnNames()` one after the other), `phase` its phase codes.
+#[wasm_bindgen(js_name = drawTimeSeries)]
+pub fn draw_time_series(
+    canvas: web_sys::HtmlCanvasElement,
+    columns: &[f64],
+    phase: &[u8],
+) -> Result<String, JsError> {
+    on_canvas(canvas, |a| timeseries::draw(a, columns, phase))
+}
+
+/// A single run's time series as SVG.
+#[wasm_bindgen(js_name = svgTimeSeries)]
+pub fn svg_time_series(
+    columns: &[f64],
+    phase: &[u8],
+    width: u32,
+    height: u32,
+) -> Result<String, JsError> {
+    to_svg(width, height, |a| timeseries::draw(a, columns, phase))
+}

@@ -1,0 +1,119 @@
+//! One run's time series in stacked panels, with its phases shaded.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{draw_error, padded, DrawResult, Mapping};
+
+/// Shading of each phase code (settle, step test, step return, wait, ramp, stopped).
+const PHASE_COLORS: [RGBColor; 6] = [
+    RGBColor(238, 238, 238),
+    RGBColor(255, 236, 200),
+    RGBColor(255, 245, 225),
+    RGBColor(225, 240, 255),
+    RGBColor(220, 245, 225),
+    RGBColor(250, 215, 215),
+];
+
+/// (column index, label) of each panel, top to bottom.
+const PANELS: [(usize, &str); 6] = [
+    (1, "steering δ [rad]"),
+    (2, "a_y [m/s²]"),
+    (3, "yaw error e [rad/s]"),
+    (4, "speed v [m/s]"),
+    (5, "PID torque [N·m]"),
+    (6, "F_x,ext [N]"),
+];
+
+/// The spans of constant phase: (phase code, first index, last index).
+fn spans(phase: &[u8]) -> Vec<(u8, usize, usize)> {
+    let mut out: Vec<(u8, usize, usize)> = Vec::new();
+    for (i, &p) in phase.iter().enumerate() {
+        match out.last_mut() {
+            Some(last) if last.0 == p => last.2 = i,
+            _ => out.push((p, i, i)),
+        }
+    }
+    out
+}
+
+pub(crate) fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    flat: &[f64],
+    phase: &[u8],
+) -> DrawResult<Mapping> {
+    root.fill(&WHITE).map_err(draw_error)?;
+    let n = phase.len();
+    if n == 0 || !flat.len().is_multiple_of(n) {
+        return Err(format!(
+            "the time series has {} values for {n} samples",
+            flat.len()
+        ));
+    }
+    let column = |i: usize| -> &[f64] { flat.get(i * n..(i + 1) * n).unwrap_or(&[]) };
+    let t = column(0);
+    let t_end = t.last().copied().unwrap_or(1.0).max(1e-3);
+    let spans = spans(phase);
+    let panels = root.split_evenly((PANELS.len(), 1));
+    let mut mapping = Mapping::default();
+    for (k, (panel, &(col, label))) in panels.iter().zip(PANELS.iter()).enumerate() {
+        let y = column(col);
+        let (lo, hi) = y
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
+        let (y0, y1) = if hi > lo {
+            padded(lo, hi)
+        } else {
+            (lo - 1.0, lo + 1.0)
+        };
+        let last = k + 1 == PANELS.len();
+        let mut chart = ChartBuilder::on(panel)
+            .margin_left(8)
+            .margin_right(12)
+            .margin_top(4)
+            .x_label_area_size(if last { 32 } else { 0 })
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..t_end, y0..y1)
+            .map_err(draw_error)?;
+        chart
+            .draw_series(spans.iter().map(|&(p, a, b)| {
+                let end = if b + 1 < t.len() { t[b + 1] } else { t[b] };
+                Rectangle::new(
+                    [(t[a], y0), (end, y1)],
+                    PHASE_COLORS[p as usize % PHASE_COLORS.len()].filled(),
+                )
+            }))
+            .map_err(draw_error)?;
+        chart
+            .configure_mesh()
+            .y_desc(label)
+            .x_desc(if last { "time t [s]" } else { "" })
+            .y_labels(3)
+            .disable_x_mesh()
+            .light_line_style(RGBColor(230, 230, 230))
+            .label_style(("sans-serif", 11))
+            .draw()
+            .map_err(draw_error)?;
+        chart
+            .draw_series(LineSeries::new(
+                t.iter().copied().zip(y.iter().copied()),
+                RGBColor(0, 90, 160).stroke_width(1),
+            ))
+            .map_err(draw_error)?;
+        if k == 0 {
+            let (xr, yr) = chart.plotting_area().get_pixel_range();
+            mapping = Mapping {
+                left: xr.start,
+                right: xr.end,
+                top: yr.start,
+                bottom: yr.end,
+                x: [0.0, t_end],
+                y: [y0, y1],
+            };
+        }
+    }
+    root.present().map_err(draw_error)?;
+    Ok(mapping)
+}

@@ -1,0 +1,196 @@
+//! WebAssembly face of gggv: a thin mirror of the core for the page and its sweep worker.
+//!
+//! No physics lives here. The worker builds a [`SweepJob`] and runs it in batches (posting
+//! each batch's numbers and honouring cancel in between); the main thread validates setups,
+//! encodes share links and draws the charts (plotters needs the DOM for text, so charts are
+//! never drawn in a worker).
+
+mod charts;
+mod records;
+
+use gggv::export;
+use gggv::maneuver::Procedure;
+use gggv::setup::{ModelKind, Setup};
+use gggv::share::{self, View};
+use gggv::sweep::{Hooks, Prepared};
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+pub use charts::*;
+pub use records::RECORD_STRIDE;
+
+#[cfg(feature = "threads")]
+pub use wasm_bindgen_rayon::init_thread_pool;
+
+fn js_error(e: impl std::fmt::Display) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn parse_setup(json: &str) -> Result<Setup, gggv::Error> {
+    Setup::from_text(json, "the page's settings", None, None)
+}
+
+/// Whether this module was built with the thread pool.
+#[wasm_bindgen(js_name = hasThreads)]
+pub fn has_threads() -> bool {
+    cfg!(feature = "threads")
+}
+
+/// The number of values per run in the records [`SweepJob::run_batch`] returns.
+#[wasm_bindgen(js_name = recordStride)]
+pub fn record_stride() -> usize {
+    RECORD_STRIDE
+}
+
+/// The default setup of a model and procedure, as JSON.
+#[wasm_bindgen(js_name = defaultSetup)]
+pub fn default_setup(model: &str, procedure: &str) -> Result<String, JsError> {
+    let kind = ModelKind::parse(model).map_err(js_error)?;
+    let procedure: Procedure = procedure.parse().map_err(js_error)?;
+    Ok(serde_json::to_string(&Setup::defaults(kind, procedure)).expect("serialises"))
+}
+
+/// Every model name the page can choose.
+#[wasm_bindgen(js_name = modelNames)]
+pub fn model_names() -> Vec<String> {
+    ModelKind::NAMES.iter().map(|s| s.to_string()).collect()
+}
+
+#[derive(Serialize)]
+struct Checked {
+    ok: bool,
+    /// The field the error is about (`validation.mass_kg`, `grid.v`, …).
+    field: Option<String>,
+    message: Option<String>,
+    runs: usize,
+}
+
+/// Checks a setup (JSON). Returns `{ok, field, message, runs}` as JSON; never throws.
+#[wasm_bindgen(js_name = checkSetup)]
+pub fn check_setup(json: &str) -> String {
+    let checked = match parse_setup(json).and_then(|s| Prepared::new(&s)) {
+        Ok(p) => Checked {
+            ok: true,
+            field: None,
+            message: None,
+            runs: p.len(),
+        },
+        Err(e) => Checked {
+            ok: false,
+            field: match &e {
+                gggv::Error::InvalidParameter { name, .. } => Some(name.clone()),
+                _ => None,
+            },
+            message: Some(e.to_string()),
+            runs: 0,
+        },
+    };
+    serde_json::to_string(&checked).expect("serialises")
+}
+
+/// The share-link fragment (without `#`) of a setup and view (both JSON).
+#[wasm_bindgen(js_name = encodeShare)]
+pub fn encode_share(setup_json: &str, view_json: &str) -> Result<String, JsError> {
+    let setup = parse_setup(setup_json).map_err(js_error)?;
+    let view: View = serde_json::from_str(view_json).map_err(js_error)?;
+    share::encode(&setup, &view).map_err(js_error)
+}
+
+/// Reads a share-link fragment; returns `{"setup": …, "view": …}` as JSON, or throws an
+/// error saying what was wrong with the link.
+#[wasm_bindgen(js_name = decodeShare)]
+pub fn decode_share(fragment: &str) -> Result<String, JsError> {
+    let (setup, view) = share::decode(fragment).map_err(js_error)?;
+    Ok(serde_json::json!({ "setup": setup, "view": view }).to_string())
+}
+
+/// A sweep in progress, run batch by batch.
+#[wasm_bindgen]
+pub struct SweepJob {
+    prepared: Prepared,
+    runs: Vec<Option<gggv::maneuver::RunResult>>,
+}
+
+#[wasm_bindgen]
+impl SweepJob {
+    /// Prepares the sweep of a setup (JSON); throws a readable error for a bad setup.
+    #[wasm_bindgen(constructor)]
+    pub fn new(setup_json: &str) -> Result<SweepJob, JsError> {
+        let setup = parse_setup(setup_json).map_err(js_error)?;
+        let prepared = Prepared::new(&setup).map_err(js_error)?;
+        let runs = vec![None; prepared.len()];
+        Ok(SweepJob { prepared, runs })
+    }
+
+    /// Number of runs.
+    #[wasm_bindgen(getter)]
+    pub fn len(&self) -> usize {
+        self.prepared.len()
+    }
+
+    /// Whether the grid is empty (never for a valid setup).
+    #[wasm_bindgen(js_name = isEmpty)]
+    pub fn is_empty(&self) -> bool {
+        self.prepared.is_empty()
+    }
+
+    /// Runs grid indices `start .. start + count` (on the thread pool when there is one) and
+    /// returns their records, `RECORD_STRIDE` numbers per run.
+    #[wasm_bindgen(js_name = runBatch)]
+    pub fn run_batch(&mut self, start: usize, count: usize) -> Vec<f64> {
+        let end = (start + count).min(self.runs.len());
+        let results = self.prepared.run_range(start..end, &Hooks::default());
+        let mut out = Vec::with_capacity(results.len() * RECORD_STRIDE);
+        for (i, r) in results.into_iter().enumerate() {
+            records::push(&mut out, &r);
+            self.runs[start + i] = Some(r);
+        }
+        out
+    }
+
+    /// Whether every run is done.
+    #[wasm_bindgen(js_name = isDone)]
+    pub fn is_done(&self) -> bool {
+        self.runs.iter().all(Option::is_some)
+    }
+
+    /// `gggv.csv` of the finished sweep (the same bytes as the CLI).
+    pub fn csv(&self) -> Result<String, JsError> {
+        Ok(export::to_csv(&self.result()?))
+    }
+
+    /// `gggv.json` of the finished sweep (`gggv sweep --config gggv.json` reproduces it).
+    pub fn json(&self) -> Result<String, JsError> {
+        Ok(export::to_json(&self.result()?))
+    }
+
+    /// The grid's axis values as JSON `{gz: [...], v: [...], ax: [...]}`.
+    #[wasm_bindgen(js_name = gridJson)]
+    pub fn grid_json(&self) -> String {
+        serde_json::to_string(self.prepared.grid()).expect("serialises")
+    }
+
+    /// Runs grid index `index` alone and returns its time series (see [`records::series`]).
+    #[wasm_bindgen(js_name = runSingle)]
+    pub fn run_single(&self, index: usize) -> Result<SingleRun, JsError> {
+        if index >= self.prepared.len() {
+            return Err(JsError::new(&format!(
+                "run {index} is not in the grid of {} runs",
+                self.prepared.len()
+            )));
+        }
+        let mut ts = gggv::maneuver::TimeSeries::default();
+        let r = self.prepared.run_one(index, Some(&mut ts), None);
+        Ok(records::series(&r, &ts))
+    }
+}
+
+impl SweepJob {
+    fn result(&self) -> Result<gggv::sweep::SweepResult, JsError> {
+        let runs: Option<Vec<_>> = self.runs.iter().copied().collect();
+        let runs = runs.ok_or_else(|| JsError::new("the sweep has not finished"))?;
+        Ok(self.prepared.clone().finish(runs))
+    }
+}
+
+pub use records::SingleRun;
