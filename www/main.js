@@ -30,15 +30,25 @@ const app = {
   mode: null,
 };
 
+// Chart mappings, for the end-to-end tests to click a data point.
+window.__gggvMappings = app.mappings;
+
 function setState(state) {
   document.body.dataset.state = state;
 }
 
-function message(text, kind = 'error') {
+/** Shows (or with '' clears) the message banner. `source` says what it is about, so that a
+ *  fixed setup clears only its own errors and a bad share link stays visible. */
+function message(text, kind = 'error', source = 'run') {
   const m = $('message');
   m.textContent = text;
   m.className = kind;
+  m.dataset.source = source;
   m.hidden = !text;
+}
+
+function clearMessage(...sources) {
+  if (sources.includes($('message').dataset.source)) message('');
 }
 
 // ---------------------------------------------------------------- worker and mode
@@ -129,22 +139,20 @@ function edited(setup, parseErrors) {
   const errors = new Map();
   for (const [path, msg] of parseErrors) errors.set(path.split('.').slice(0, 2).join('.'), msg);
   let ok = errors.size === 0;
-  if (ok) {
-    const check = JSON.parse(W.checkSetup(JSON.stringify(setup)));
-    if (!check.ok) {
-      ok = false;
-      errors.set(check.field ?? '', check.message);
-      if (!check.field || !document.querySelector(`[data-field="${check.field}"]`)) message(check.message);
-    } else {
-      $('run-count').textContent = `${check.runs} runs`;
-    }
+  // The core checks the values that did parse (unparsable fields keep their last value).
+  const check = JSON.parse(W.checkSetup(JSON.stringify(setup)));
+  if (!check.ok) {
+    ok = false;
+    if (!errors.has(check.field)) errors.set(check.field ?? '', check.message);
+    if (!check.field || !document.querySelector(`[data-field="${check.field}"]`)) message(check.message, 'error', 'setup');
   }
+  $('run-count').textContent = ok ? `${check.runs} runs` : '';
   editor.showErrors(errors);
   $('run').disabled = !ok || app.running;
   $('run').title = ok ? '' : 'Fix the marked fields first.';
   if (ok) {
     app.setup = setup;
-    if ($('message').className === 'error') message('');
+    clearMessage('setup');
     updateHash();
   }
   app.valid = ok;
@@ -188,7 +196,7 @@ function run() {
     a.classList.add('disabled');
   }
   setState('running');
-  message('');
+  clearMessage('run', 'setup');
   buttons();
   progress();
   app.worker.postMessage({ type: 'sweep', id: app.sweepId, setup: JSON.stringify(app.setup) });
@@ -420,21 +428,19 @@ async function main() {
   wireCharts();
 
   let setup = loadModel('validation');
-  let autorun = true;
   if (location.hash.length > 1) {
     try {
       const shared = JSON.parse(W.decodeShare(location.hash));
       setup = shared.setup;
       app.view = shared.view;
     } catch (e) {
-      message(`This link could not be opened: ${e.message}. Showing the defaults instead.`);
-      autorun = true;
+      message(`This link could not be opened: ${e.message}. Showing the defaults instead.`, 'error', 'link');
     }
   }
   applySetup(setup);
   app.worker = await startWorker();
   setState('idle');
-  if (autorun && app.valid) run();
+  if (app.valid) run(); // a first diagram on load, from the defaults or the shared setup
 }
 
 main().catch((e) => {

@@ -1,0 +1,268 @@
+// End-to-end tests of the page in a real headless Chromium (Debian's chromium, driven by
+// playwright-core). Needs `www/build` to have run and the release CLI to be built.
+//
+//   node --test tests/e2e/
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn, execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { createRequire } from 'node:module';
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const require = createRequire(path.join(root, 'www/package.json'));
+const { chromium } = require('playwright-core');
+const targetDir = process.env.CARGO_TARGET_DIR ?? path.join(root, 'target');
+const gggv = path.join(targetDir, 'release/gggv');
+const shots = path.join(root, 'tests/e2e/out');
+fs.mkdirSync(shots, { recursive: true });
+
+const servers = [];
+let isolated; // base URL with COOP/COEP
+let plain; // base URL without them
+
+function serve(extra) {
+  return new Promise((resolve, reject) => {
+    const p = spawn('python3', [path.join(root, 'www/serve.py'), '--port', '0', ...extra], { stdio: ['ignore', 'pipe', 'inherit'] });
+    servers.push(p);
+    p.stdout.on('data', (d) => {
+      const m = /at (http:\/\/[^ ]+)\/index\.html/.exec(String(d));
+      if (m) resolve(m[1]);
+    });
+    p.on('exit', (code) => reject(new Error(`server exited with ${code}`)));
+  });
+}
+
+async function browser() {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'gggv-e2e-'));
+  const ctx = await chromium.launchPersistentContext(dir, {
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    viewport: { width: 1400, height: 1000 },
+    acceptDownloads: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  const errors = [];
+  ctx.on('page', (p) => p.on('pageerror', (e) => errors.push(e.message)));
+  return { ctx, errors, close: () => ctx.close() };
+}
+
+/** Opens `url` and waits until the page's state is one of `states`. */
+async function open(ctx, url, states = ['done', 'error']) {
+  const page = await ctx.newPage();
+  await page.goto(url);
+  await waitState(page, states);
+  return page;
+}
+
+async function waitState(page, states, timeout = 60_000) {
+  await page.waitForFunction((s) => s.includes(document.body.dataset.state), states, { timeout });
+  return page.evaluate(() => document.body.dataset.state);
+}
+
+const download = (page, id) => page.evaluate(async (id) => {
+  const a = document.getElementById(id);
+  if (!a.href.startsWith('blob:') && !a.href.startsWith('data:')) throw new Error(`#${id} has no file: ${a.href}`);
+  return (await fetch(a.href)).text();
+}, id);
+
+function cliCsv(args) {
+  const out = fs.mkdtempSync(path.join(os.tmpdir(), 'gggv-cli-'));
+  execFileSync(gggv, ['sweep', ...args, '--out', out], { stdio: ['ignore', 'ignore', 'inherit'] });
+  return fs.readFileSync(path.join(out, 'gggv.csv'), 'utf8');
+}
+
+function cliCsvFromJson(json) {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'gggv-json-'));
+  const file = path.join(dir, 'gggv.json');
+  fs.writeFileSync(file, json);
+  return cliCsv(['--config', file]);
+}
+
+before(async () => {
+  assert.ok(fs.existsSync(path.join(root, 'www/pkg-mt/gggv_web_bg.wasm')), 'run www/build first');
+  assert.ok(fs.existsSync(gggv), 'build the CLI first: cargo build --release --bin gggv');
+  isolated = await serve([]);
+  plain = await serve(['--no-isolation']);
+});
+
+after(() => {
+  for (const s of servers) s.kill();
+});
+
+test('the default sweep runs with threads and its CSV is byte-identical to the CLI', async () => {
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    assert.equal(await page.evaluate(() => document.body.dataset.state), 'done');
+    const mode = await page.textContent('#mode');
+    assert.match(mode, /^\d+ threads/, mode);
+    const csv = await download(page, 'download-csv');
+    assert.equal(csv, cliCsv(['--model', 'validation']));
+    const json = await download(page, 'download-json');
+    assert.equal(cliCsvFromJson(json), csv);
+    // A chart was drawn: the g-g canvas is not blank.
+    const inked = await page.evaluate(() => {
+      const c = document.getElementById('chart-gg');
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200) n++;
+      return n;
+    });
+    assert.ok(inked > 5000, `only ${inked} inked pixels`);
+    assert.ok((await page.evaluate(() => location.hash)).startsWith('#v1='));
+    await page.screenshot({ path: path.join(shots, 'default-threads.png'), fullPage: true });
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
+test('the single-threaded fallback gives the same bytes', async () => {
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${plain}/index.html?threads=0`);
+    assert.match(await page.textContent('#mode'), /^single-threaded/);
+    assert.equal(await page.evaluate(() => self.crossOriginIsolated), false);
+    const csv = await download(page, 'download-csv');
+    assert.equal(csv, cliCsv(['--model', 'validation']));
+    await page.screenshot({ path: path.join(shots, 'default-single.png'), fullPage: true });
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
+test('an edited setup round-trips through its share link in a fresh browser', async () => {
+  let link;
+  let csv;
+  {
+    const b = await browser();
+    try {
+      const page = await open(b.ctx, `${isolated}/index.html`);
+      await page.fill('[id="f-validation.mass_kg"]', '900');
+      await page.fill('[id="f-grid.ax.count"]', '13');
+      await page.fill('[id="f-grid.v.min"]', '25');
+      await page.click('#run');
+      await waitState(page, ['running', 'done']);
+      await waitState(page, ['done']);
+      csv = await download(page, 'download-csv');
+      link = page.url();
+      assert.match(link, /#v1=/);
+      assert.equal(csv, cliCsvFromJson(await download(page, 'download-json')));
+      assert.match(csv.split('\n')[1], /^10,25,-30,/);
+      assert.deepEqual(b.errors, []);
+    } finally {
+      await b.close();
+    }
+  }
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, link);
+    assert.equal(await download(page, 'download-csv'), csv);
+    assert.equal(await page.inputValue('[id="f-validation.mass_kg"]'), '900');
+    assert.equal(page.url(), link);
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
+test('a malformed or future-version link says what is wrong and falls back to the defaults', async () => {
+  const b = await browser();
+  try {
+    for (const [hash, words] of [['#v1=%%%garbage', /not valid base64/], ['#v7=e30', /newer gggv/], ['#hello', /expected '#v1=/]]) {
+      const page = await open(b.ctx, `${isolated}/index.html${hash}`);
+      const text = await page.textContent('#message');
+      assert.match(text, /could not be opened/);
+      assert.match(text, words);
+      assert.equal(await page.inputValue('[id="f-validation.mass_kg"]'), '782');
+      assert.equal(await page.evaluate(() => document.body.dataset.state), 'done');
+      await page.screenshot({ path: path.join(shots, 'malformed-link.png') });
+      await page.close();
+    }
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
+test('bad input is shown at the field and nothing runs until it is fixed', async () => {
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    await page.fill('[id="f-validation.mass_kg"]', '-5');
+    const row = page.locator('[data-field="validation.mass_kg"]');
+    assert.match(await row.locator('.error').textContent(), /validation\.mass_kg = -5: must be a finite number > 0/);
+    assert.equal(await page.isDisabled('#run'), true);
+    await page.fill('[id="f-grid.v.min"]', 'fast');
+    assert.match(await page.locator('[data-field="grid.v"] .error').textContent(), /not a number/);
+    await page.screenshot({ path: path.join(shots, 'invalid-input.png') });
+    await page.fill('[id="f-grid.v.min"]', '30');
+    await page.fill('[id="f-validation.mass_kg"]', '782');
+    assert.equal(await page.isDisabled('#run'), false);
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
+test('cancel stops a long sweep within a fraction of a second', async () => {
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    // 41 speeds × 2 g̃ × 601 a_x: many seconds of work.
+    await page.fill('[id="f-grid.v.min"]', '10');
+    await page.fill('[id="f-grid.v.max"]', '90');
+    await page.fill('[id="f-grid.v.count"]', '41');
+    await page.fill('[id="f-grid.ax.count"]', '600');
+    await page.click('#run');
+    await page.waitForFunction(() => document.getElementById('progress-bar').value > 0);
+    const ms = await page.evaluate(async () => {
+      const t0 = performance.now();
+      document.getElementById('cancel').click();
+      while (document.body.dataset.state === 'running') await new Promise((r) => setTimeout(r, 5));
+      return performance.now() - t0;
+    });
+    assert.equal(await page.evaluate(() => document.body.dataset.state), 'idle');
+    assert.ok(ms < 500, `cancel took ${ms} ms`);
+    assert.match(await page.textContent('#message'), /cancelled after \d+ of 49282 runs/);
+    // The page still works: a new sweep runs to the end.
+    await page.click('#reset');
+    await page.click('#run');
+    await waitState(page, ['done']);
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
+test('clicking a point runs it alone and shows its phases', async () => {
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    const box = await page.locator('#chart-gg').boundingBox();
+    const m = await page.evaluate(() => JSON.parse(JSON.stringify(window.__gggvMappings?.gg ?? null)));
+    assert.ok(m, 'the g-g chart exposes its mapping');
+    // The run at a_x = 0, on the right side of the envelope (a_y = √396 at v = 30).
+    const fx = (Math.sqrt(396) - m.x[0]) / (m.x[1] - m.x[0]);
+    const fy = (m.y[1] - 0) / (m.y[1] - m.y[0]);
+    const scale = box.width / 760;
+    await page.mouse.click(box.x + (m.left + fx * (m.right - m.left)) * scale, box.y + (m.top + fy * (m.bottom - m.top)) * scale);
+    await page.waitForSelector('#card-run:not([hidden])');
+    await page.waitForFunction(() => document.querySelectorAll('#phase-notes li').length >= 3);
+    const title = await page.textContent('#run-title');
+    assert.match(title, /a_x = 0 m\/s² → understeer, a_y,max = 19\.8997/);
+    const notes = await page.textContent('#phase-notes');
+    assert.match(notes, /Settle/);
+    assert.match(notes, /Gain test/);
+    assert.match(notes, /understeer peak was found/);
+    await page.locator('#card-run').screenshot({ path: path.join(shots, 'single-run.png') });
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
