@@ -33,6 +33,20 @@ const app = {
 // Chart mappings, for the end-to-end tests to click a data point.
 window.__gggvMappings = app.mappings;
 
+/** µs per step of a single QSS run (v = 40, g̃ = 9.81, a_x = 0) of each model, in the worker:
+ *  what `www/bench.mjs` compares with the native `gggv bench`. */
+window.gggvBench = (models) =>
+  new Promise((resolve) => {
+    app.benchResolve = resolve;
+    const setups = {};
+    for (const name of models) {
+      const s = JSON.parse(W.defaultSetup(name, 'gggv'));
+      s.grid = { gz: { min: 9.81, max: 9.81, count: 1 }, v: { min: 40, max: 40, count: 1 }, ax: { min: 0, max: 0, count: 1 }, insert_zero_ax: true };
+      setups[name] = JSON.stringify(s);
+    }
+    app.worker.postMessage({ type: 'bench', setups });
+  });
+
 function setState(state) {
   document.body.dataset.state = state;
 }
@@ -87,7 +101,7 @@ function startWorker() {
 
 function onWorkerMessage(e) {
   const m = e.data;
-  if (m.id !== undefined && m.id !== app.sweepId && m.type !== 'single') return; // a cancelled sweep
+  if (m.id !== undefined && m.id !== app.sweepId && m.type !== 'single' && m.type !== 'bench') return; // a cancelled sweep
   switch (m.type) {
     case 'started':
       app.grid = m.grid;
@@ -112,6 +126,9 @@ function onWorkerMessage(e) {
       break;
     case 'single':
       showSingle(m);
+      break;
+    case 'bench':
+      app.benchResolve?.(m.usPerStep);
       break;
     case 'error':
       app.running = false;

@@ -33,6 +33,16 @@ class Handler(http.server.SimpleHTTPRequestHandler):
             sys.stderr.write("gggv serve: %s\n" % (fmt % args))
 
 
+class Server(http.server.ThreadingHTTPServer):
+    daemon_threads = True
+
+    def handle_error(self, request, client_address):
+        # A browser that closes a connection early is not an error worth printing.
+        if isinstance(sys.exc_info()[1], (BrokenPipeError, ConnectionResetError)):
+            return
+        super().handle_error(request, client_address)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--port", type=int, default=8000)
@@ -41,7 +51,7 @@ def main():
     a = p.parse_args()
     Handler.isolation = not a.no_isolation
     handler = functools.partial(Handler, directory=ROOT)
-    server = http.server.ThreadingHTTPServer((a.host, a.port), handler)
+    server = Server((a.host, a.port), handler)
     mode = "without COOP/COEP (single-threaded fallback)" if a.no_isolation else "with COOP/COEP (threads)"
     print(f"gggv: serving {ROOT} {mode} at http://{a.host}:{server.server_port}/index.html", flush=True)
     try:

@@ -1,12 +1,12 @@
 // The sweep worker: runs the simulation off the main thread, with the rayon thread pool when
 // the page is cross-origin isolated. It posts plain numbers; the page draws.
 //
-// Messages in:  {type: 'init', mode: 'threads'|'single', threads}
+// Messages in:  {type: 'init', mode: 'threads'|'single', threads}   {type: 'bench', id, setups}
 //               {type: 'sweep', id, setup}   {type: 'cancel', id}   {type: 'single', id, index}
 // Messages out: {type: 'ready', mode, threads}   {type: 'started', id, runs, grid}
 //               {type: 'batch', id, start, records}   {type: 'done', id, csv, json, computeMs}
 //               {type: 'cancelled', id, done}   {type: 'single', id, index, flat, phase, result}
-//               {type: 'error', id, message}
+//               {type: 'bench', id, usPerStep: {model: µs}}   {type: 'error', id, message}
 
 let wasm = null;
 let job = null; // the last finished (or running) SweepJob, kept for single runs
@@ -31,6 +31,8 @@ async function handle(msg) {
       return sweep(msg);
     case 'single':
       return single(msg);
+    case 'bench':
+      return bench(msg);
     default:
       throw new Error(`unknown message ${msg.type}`);
   }
@@ -89,4 +91,23 @@ async function single({ id, index }) {
   const result = JSON.parse(run.result);
   run.free();
   self.postMessage({ type: 'single', id, index, flat, phase, result }, [flat.buffer, phase.buffer]);
+}
+
+// µs per simulated step of one full QSS run (v = 40, g̃ = 9.81, a_x = 0) of each setup, best of
+// five, the same measurement as the CLI's `gggv bench`.
+async function bench({ id, setups }) {
+  const usPerStep = {};
+  for (const [name, setup] of Object.entries(setups)) {
+    const one = new wasm.SweepJob(setup);
+    let best = Infinity;
+    for (let k = 0; k < 5; k++) {
+      const t0 = performance.now();
+      const rec = one.runBatch(0, 1);
+      const ms = performance.now() - t0;
+      best = Math.min(best, (ms * 1000) / rec[8]);
+    }
+    one.free();
+    usPerStep[name] = best;
+  }
+  self.postMessage({ type: 'bench', id, usPerStep });
 }

@@ -114,6 +114,15 @@ test('the default sweep runs with threads and its CSV is byte-identical to the C
     });
     assert.ok(inked > 5000, `only ${inked} inked pixels`);
     assert.ok((await page.evaluate(() => location.hash)).startsWith('#v1='));
+    // Each chart downloads as SVG and PNG.
+    for (const card of ['card-gg', 'card-kappa', 'card-3d']) {
+      const [svg] = await Promise.all([page.waitForEvent('download'), page.click(`#${card} .svg`)]);
+      const text = fs.readFileSync(await svg.path(), 'utf8');
+      assert.match(text, /^<svg[^>]*width="900"/, card);
+      assert.match(text, /<text/, card);
+      const [png] = await Promise.all([page.waitForEvent('download'), page.click(`#${card} .png`)]);
+      assert.deepEqual([...fs.readFileSync(await png.path()).subarray(1, 4)], [0x50, 0x4e, 0x47], card);
+    }
     await page.screenshot({ path: path.join(shots, 'default-threads.png'), fullPage: true });
     assert.deepEqual(b.errors, []);
   } finally {
@@ -131,6 +140,20 @@ test('the single-threaded fallback gives the same bytes', async () => {
     assert.equal(csv, cliCsv(['--model', 'validation']));
     await page.screenshot({ path: path.join(shots, 'default-single.png'), fullPage: true });
     assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
+test('on a host without COOP/COEP headers the service worker makes the page isolated', async () => {
+  const b = await browser();
+  try {
+    const page = await b.ctx.newPage();
+    await page.goto(`${plain}/index.html`);
+    // coi-serviceworker registers, reloads once, and the page runs with threads.
+    await page.waitForFunction(() => self.crossOriginIsolated && document.body.dataset.state === 'done', null, { timeout: 60_000 });
+    assert.match(await page.textContent('#mode'), /^\d+ threads/);
+    assert.equal(await download(page, 'download-csv'), cliCsv(['--model', 'validation']));
   } finally {
     await b.close();
   }
