@@ -4,8 +4,10 @@
 //! [`VehicleModel::step`], and reads [`Outputs`]. Nothing else about the model is used, so
 //! any model that implements the trait (the paper's point) can be swept.
 
+pub mod ocd;
 pub mod validation;
 
+pub use ocd::{OcdModel, OcdParams};
 pub use validation::{PointMassValidation, ValidationParams};
 
 /// Wheel order used everywhere: front-left, front-right, rear-left, rear-right.

@@ -1,0 +1,190 @@
+//! The composed model WHEEL_TORQUE + PT1 + DOUBLE_TRACK (spec §1): 33 states, the
+//! one-evaluation lag of the wheel speeds, and the outputs of the 6th stage.
+
+use super::aero::AeroModel;
+use super::double_track::{DoubleTrack, StageReport};
+use super::drivetrain::WheelTorqueDrivetrain;
+use super::external::ExternalInfluences;
+use super::params::OcdParams;
+use super::state::{State, DELTA, OMEGA, VX};
+use super::steering::Pt1Steering;
+use super::tire::TireModel;
+use crate::integrate::dormand_prince_step;
+use crate::model::{InitialState, Inputs, Outputs};
+
+/// What the stage-6 evaluation reports (spec §1.5, §4.11).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Report {
+    /// The vehicle-dynamics part.
+    pub dynamics: StageReport,
+    /// Wheel speeds ω of the stage [rad/s].
+    pub wheel_speed_radps: [f64; 4],
+    /// Steering actuator state δ of the stage [rad].
+    pub steering_state_rad: f64,
+    /// Front road-wheel angle δ + δ_off of the stage [rad].
+    pub steering_wheel_angle_rad: f64,
+}
+
+/// The composed OCD model with tire model `T` and aero model `A`.
+#[derive(Clone, Debug)]
+pub struct Ocd<T: TireModel, A: AeroModel> {
+    params: OcdParams,
+    dynamics: DoubleTrack<T, A>,
+    drivetrain: WheelTorqueDrivetrain,
+    steering: Pt1Steering,
+    /// The state x (spec §1.2).
+    x: State,
+    /// Ω^lag: the wheel speeds of the previous evaluation (spec §1.4).
+    omega_lag: [f64; 4],
+    steering_request_rad: f64,
+    wheel_torque_nm: [f64; 4],
+    external: ExternalInfluences,
+    report: Report,
+}
+
+impl<T: TireModel, A: AeroModel> Ocd<T, A> {
+    /// Builds the model from validated parameters and its resolved tires and aero.
+    pub(crate) fn build(params: &OcdParams, tires: &[T::Params; 4], aero: A) -> Self {
+        let mut model = Self {
+            dynamics: DoubleTrack::new(&params.vehicle, tires, aero),
+            drivetrain: WheelTorqueDrivetrain::new(&params.drivetrain),
+            steering: Pt1Steering::new(&params.steering),
+            params: params.clone(),
+            x: State::zeros(),
+            omega_lag: [0.0; 4],
+            steering_request_rad: 0.0,
+            wheel_torque_nm: [0.0; 4],
+            external: ExternalInfluences::default(),
+            report: Report::default(),
+        };
+        model.reset_to_params();
+        model
+    }
+
+    /// The parameters the model was built from.
+    pub fn params(&self) -> &OcdParams {
+        &self.params
+    }
+
+    /// The state x (after the last step).
+    pub fn state(&self) -> &State {
+        &self.x
+    }
+
+    /// What the last (6th) stage evaluation reported.
+    pub fn report(&self) -> &Report {
+        &self.report
+    }
+
+    /// The external influences in use.
+    pub fn external(&self) -> &ExternalInfluences {
+        &self.external
+    }
+
+    /// Sets every external influence (force, torque, wind, λ). `set_inputs` later overwrites
+    /// only the force's x and z.
+    pub fn set_external(&mut self, ext: &ExternalInfluences) {
+        self.external = *ext;
+    }
+
+    /// Puts the model into `x` with Ω^lag = 0, as upstream's reset does (spec §1.4).
+    pub fn reset_to_state(&mut self, x: &State) {
+        self.x = *x;
+        self.omega_lag = [0.0; 4];
+        self.report = Report {
+            dynamics: StageReport {
+                v_x_mps: x[VX],
+                v_y_mps: x[super::state::VY],
+                yaw_rate_radps: x[super::state::R],
+                ..StageReport::default()
+            },
+            wheel_speed_radps: [x[OMEGA], x[OMEGA + 1], x[OMEGA + 2], x[OMEGA + 3]],
+            steering_state_rad: x[DELTA],
+            steering_wheel_angle_rad: self.steering.front_wheel_angle(x[DELTA]),
+        };
+    }
+
+    /// Puts the model into the file's `initial_state.*`.
+    pub fn reset_to_params(&mut self) {
+        let x = self.params.initial_state.state();
+        self.reset_to_state(&x);
+    }
+
+    /// Trait `reset`: every state 0 but v_x and the four ω; inputs and the external force
+    /// zeroed (torque, wind and λ of [`Ocd::set_external`] stay).
+    pub fn reset(&mut self, initial: &InitialState) {
+        let mut x = State::zeros();
+        x[VX] = initial.v_x_mps;
+        for i in 0..4 {
+            x[OMEGA + i] = initial.wheel_speed_radps[i];
+        }
+        self.steering_request_rad = 0.0;
+        self.wheel_torque_nm = [0.0; 4];
+        self.external.force_n = [0.0; 3];
+        self.reset_to_state(&x);
+    }
+
+    /// Trait `set_inputs`.
+    pub fn set_inputs(&mut self, inputs: &Inputs) {
+        self.steering_request_rad = inputs.steering_rad;
+        self.wheel_torque_nm = inputs.wheel_torque_nm;
+        self.external.force_n[0] = inputs.ext_force_x_n;
+        self.external.force_n[2] = inputs.ext_force_z_n;
+    }
+
+    /// One Dormand–Prince step of size `h` (spec §1.4, §1.5).
+    pub fn step(&mut self, h: f64) {
+        let Self {
+            dynamics,
+            drivetrain,
+            steering,
+            x,
+            omega_lag,
+            steering_request_rad,
+            wheel_torque_nm,
+            external,
+            report,
+            ..
+        } = self;
+        dormand_prince_step(x, h, |s| {
+            let mut dx = State::zeros();
+            // 2. Steering actuator from the current δ.
+            let delta = s[DELTA];
+            dx[DELTA] = steering.derivative(delta, *steering_request_rad);
+            let wheel_angle = steering.front_wheel_angle(delta);
+            // 3. Vehicle dynamics with the lagged wheel speeds.
+            dynamics.eval(
+                s,
+                wheel_angle,
+                omega_lag,
+                external,
+                &mut dx,
+                &mut report.dynamics,
+            );
+            // 4. Drivetrain with the current ω, then Ω^lag ← ω.
+            let omega = [s[OMEGA], s[OMEGA + 1], s[OMEGA + 2], s[OMEGA + 3]];
+            let d_omega =
+                drivetrain.derivative(&omega, wheel_torque_nm, &report.dynamics.load_torque_nm);
+            for i in 0..4 {
+                dx[OMEGA + i] = d_omega[i];
+            }
+            *omega_lag = omega;
+            report.wheel_speed_radps = omega;
+            report.steering_state_rad = delta;
+            report.steering_wheel_angle_rad = wheel_angle;
+            dx
+        });
+    }
+
+    /// Trait `outputs`: the stage-6 values (spec §4.11).
+    pub fn outputs(&self) -> Outputs {
+        let d = &self.report.dynamics;
+        Outputs {
+            v_x_mps: d.v_x_mps,
+            v_y_mps: d.v_y_mps,
+            a_x_mps2: d.a_x_mps2,
+            a_y_mps2: d.a_y_mps2,
+            yaw_rate_radps: d.yaw_rate_radps,
+        }
+    }
+}
