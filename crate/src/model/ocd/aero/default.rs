@@ -67,7 +67,7 @@ impl AeroModel for DefaultAero {
         let delta_c_l = self.delta_c_l.eval(vx_rel);
         let delta_d = self.center_shift_m.eval(theta_rad);
         let (fx_n, fy_n) = self.drag.forces(vx_rel, vy_rel);
-        let fz_n = (self.c_l + delta_c_l) * self.drag.half_rho_a * vx_rel * vx_rel;
+        let fz_n = (self.c_l + delta_c_l) * (self.drag.half_rho_a * (vx_rel * vx_rel));
         AeroLoads {
             fx_n,
             fy_n,

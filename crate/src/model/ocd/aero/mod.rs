@@ -67,8 +67,8 @@ impl Drag {
     pub(crate) fn forces(&self, vx_rel: f64, vy_rel: f64) -> (f64, f64) {
         let sg = |u: f64| if u < 0.0 { -1.0 } else { 1.0 };
         (
-            -self.half_cd_rho_a * vx_rel * vx_rel * sg(vx_rel),
-            -self.half_cd_rho_a * vy_rel * vy_rel * sg(vy_rel),
+            -self.half_cd_rho_a * (vx_rel * vx_rel) * sg(vx_rel),
+            -self.half_cd_rho_a * (vy_rel * vy_rel) * sg(vy_rel),
         )
     }
 }

@@ -123,7 +123,7 @@ impl AeroModel for RideHeightAero {
         // Ride heights as upstream computes them: displacement minus static height.
         let h_f = (z_m - self.l_f_m * theta_rad) - self.static_front_m;
         let h_r = (z_m + self.l_r_m * theta_rad) - self.static_rear_m;
-        let q = self.drag.half_rho_a * vx_rel * vx_rel;
+        let q = self.drag.half_rho_a * (vx_rel * vx_rel);
         let lift_f = -self.front.eval(h_f, h_r) * q;
         let lift_r = -self.rear.eval(h_f, h_r) * q;
         AeroLoads {

@@ -135,3 +135,148 @@ impl TireParams {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ocd::OcdParams;
+
+    /// Spec §10.1: (κ, α, F_z, γ) and (F_x, F_y) for MF52, MF_SIMPLE, MF_SIMPLE_EXTENDED,
+    /// LINEAR.
+    #[allow(clippy::type_complexity)]
+    const CASES: [([f64; 4], [[f64; 2]; 4]); 7] = [
+        (
+            [0.0, 0.0, 3000.0, 0.0],
+            [[0.0, -162.352848214], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]],
+        ),
+        (
+            [0.05, 0.0, 3000.0, 0.0],
+            [
+                [3315.80730796, -149.375364878],
+                [5033.1704187, 0.0],
+                [5033.1704187, 0.0],
+                [450000.0, 0.0],
+            ],
+        ),
+        (
+            [0.0, 0.05, 3000.0, 0.0],
+            [
+                [0.0, 3111.85994015],
+                [0.0, 3758.21793826],
+                [0.0, 3758.21793826],
+                [0.0, -15.0],
+            ],
+        ),
+        (
+            [0.05, 0.05, 3000.0, 0.0],
+            [
+                [2570.50893482, 2992.42862702],
+                [5033.1704187, 3758.21793826],
+                [3590.44707209, 3302.03973484],
+                [450000.0, -15.0],
+            ],
+        ),
+        (
+            [-0.1, -0.1, 4500.0, 0.0],
+            [
+                [-3927.24677094, -3528.63770463],
+                [-7277.8311475, -7643.17088301],
+                [-4565.54932149, -5048.21645475],
+                [-1350000.0, 45.0],
+            ],
+        ),
+        (
+            [0.02, 0.03, 2000.0, -0.02],
+            [
+                [967.443307412, 1630.60381428],
+                [2285.98229888, 1600.7327204],
+                [1761.10844641, 1610.89055009],
+                [120000.0, -6.0],
+            ],
+        ),
+        (
+            [0.2, 0.2, 3000.0, 0.0],
+            [
+                [2408.74239071, 2712.8927515],
+                [3926.1254131, 4407.81924368],
+                [2342.09067966, 2835.37288416],
+                [1800000.0, -60.0],
+            ],
+        ),
+    ];
+
+    /// Relative error, or the absolute error where the reference is 0 (≤ 1e-12 expected).
+    fn error(got: f64, want: f64) -> f64 {
+        if want == 0.0 {
+            got.abs()
+        } else {
+            ((got - want) / want).abs()
+        }
+    }
+
+    fn front_left(name: &str) -> TireParams {
+        OcdParams::builtin(name).unwrap().tires
+    }
+
+    fn check(model: usize, eval: impl Fn([f64; 4]) -> [f64; 2]) {
+        let mut worst: f64 = 0.0;
+        for (input, outputs) in CASES {
+            let got = eval(input);
+            for k in 0..2 {
+                let want = outputs[model][k];
+                let e = error(got[k], want);
+                let limit = if want == 0.0 { 1e-12 } else { 1e-9 };
+                assert!(
+                    e <= limit,
+                    "model {model}, input {input:?}, component {k}: got {}, want {want}",
+                    got[k]
+                );
+                if want != 0.0 {
+                    worst = worst.max(e);
+                }
+            }
+        }
+        eprintln!("tire model {model}: worst relative error {worst:.2e}");
+    }
+
+    #[test]
+    fn mf52_reference_values() {
+        let TireParams::Mf52(p) = front_left("ocd-mf52") else {
+            panic!("not MF52")
+        };
+        check(0, |[k, a, fz, g]| evaluate::<Mf52Tire>(&p[0], k, a, fz, g));
+    }
+
+    #[test]
+    fn mf_simple_reference_values() {
+        let TireParams::MfSimple(p) = front_left("ocd-mf-simple") else {
+            panic!("not MF_SIMPLE")
+        };
+        check(1, |[k, a, fz, g]| {
+            evaluate::<MfSimpleTire>(&p[0], k, a, fz, g)
+        });
+    }
+
+    #[test]
+    fn mf_simple_extended_reference_values() {
+        let TireParams::MfSimpleExtended(p) = front_left("ocd-mf-simple-extended") else {
+            panic!("not MF_SIMPLE_EXTENDED")
+        };
+        check(2, |[k, a, fz, g]| {
+            evaluate::<MfSimpleExtendedTire>(&p[0], k, a, fz, g)
+        });
+    }
+
+    #[test]
+    fn linear_reference_values() {
+        let TireParams::Linear(p) = front_left("ocd-linear") else {
+            panic!("not LINEAR")
+        };
+        check(3, |[k, a, fz, g]| {
+            evaluate::<LinearTire>(&p[0], k, a, fz, g)
+        });
+        // The "−0" of the table: C_α·0·F_z with C_α < 0.
+        let fy = evaluate::<LinearTire>(&p[0], 0.0, 0.0, 3000.0, 0.0)[1];
+        assert!(fy == 0.0 && fy.is_sign_negative());
+    }
+}
