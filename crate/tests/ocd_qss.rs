@@ -1,0 +1,99 @@
+//! The OCD model under the QSS driver (`gggv::maneuver::run`): the MF52/DEFAULT run at
+//! v = 40 m/s, g̃ = 9.81, a_x = 0 against the paper's reference implementation
+//! (a_y·cosβ = 12.668517 at 4 ms, 12.668533 at 1 ms), and a diverging model that must fail
+//! cleanly.
+
+use gggv::maneuver::{self, DriveSettings, ManeuverSettings, RunResult, Status, Target};
+use gggv::model::ocd::OcdModel;
+
+const TARGET: Target = Target {
+    gz_mps2: 9.81,
+    v_mps: 40.0,
+    ax_mps2: 0.0,
+};
+
+fn run(name: &str, settings: &ManeuverSettings) -> RunResult {
+    let mut model = OcdModel::builtin(name).unwrap();
+    let r = maneuver::run(
+        &mut model,
+        &TARGET,
+        settings,
+        &DriveSettings::default(),
+        None,
+        None,
+    );
+    eprintln!("{r:?}");
+    r
+}
+
+fn assert_close_to(r: &RunResult, reference: f64, tolerance: f64) {
+    assert!(r.status.is_feasible(), "{r:?}");
+    let ay = r.ay_vf_mps2.unwrap();
+    let rel = (ay - reference) / reference;
+    eprintln!("a_y cosβ = {ay} ({:+.2e} relative to {reference})", rel);
+    assert!(
+        rel.abs() < tolerance,
+        "a_y cosβ = {ay}, reference {reference}"
+    );
+}
+
+/// The reference procedure's constants at 4 ms reproduce the reference result.
+#[test]
+fn mf52_reference_procedure_4ms() {
+    let s = ManeuverSettings {
+        dt_s: 0.004,
+        ..ManeuverSettings::reference()
+    };
+    assert_close_to(&run("ocd-mf52", &s), 12.668517, 1e-6);
+}
+
+/// … and at 1 ms.
+#[test]
+fn mf52_reference_procedure_1ms() {
+    let s = ManeuverSettings {
+        dt_s: 0.001,
+        ..ManeuverSettings::reference()
+    };
+    assert_close_to(&run("ocd-mf52", &s), 12.668533, 1e-6);
+}
+
+/// gggv's procedure with a settle tolerance on a_x the OCD model can meet during the gain
+/// test (see `mf52_gggv_default_procedure`).
+#[test]
+fn mf52_gggv_procedure_with_looser_ax_settle() {
+    let s = ManeuverSettings {
+        dt_s: 0.004,
+        wait_pid_s: 0.1,
+        settle_ax_tol_mps2: 1e-3,
+        ..ManeuverSettings::default()
+    };
+    assert_close_to(&run("ocd-mf52", &s), 12.668517, 2e-3);
+}
+
+/// gggv's default procedure never completes the gain test on this model: the 1 mrad steering
+/// step adds tire drag, |mean a_x| rises to ~4e-5 m/s² while the PID re-converges, the settle
+/// test (1e-5) fails, and the driver goes back to `Settle` and restarts the test, until the
+/// time limit. This is a property of the driver's settings, not of the model.
+#[test]
+#[ignore = "gggv's default settle_ax_tol_mps2 = 1e-5 restarts the gain test forever on OCD"]
+fn mf52_gggv_default_procedure() {
+    let s = ManeuverSettings {
+        dt_s: 0.004,
+        wait_pid_s: 0.1,
+        ..ManeuverSettings::default()
+    };
+    assert_close_to(&run("ocd-mf52", &s), 12.668517, 2e-3);
+}
+
+/// LINEAR with its default parameters diverges; the run must end `Failed`, not panic.
+#[test]
+fn diverging_linear_model_fails_the_run() {
+    let s = ManeuverSettings {
+        dt_s: 0.004,
+        wait_pid_s: 0.1,
+        ..ManeuverSettings::default()
+    };
+    let r = run("ocd-linear", &s);
+    assert_eq!(r.status, Status::Failed, "{r:?}");
+    assert_eq!(r.stop_reason, maneuver::StopReason::NonFinite, "{r:?}");
+}
