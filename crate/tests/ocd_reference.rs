@@ -98,15 +98,13 @@ fn s0_standstill() {
     let fz = [
         1809.9450000000006,
         1809.9450000000006,
-        2114.0549999999998,
-        2114.0549999999998,
+        // Printed upstream as 2114.0549999999998 (%.17g): the same double.
+        2114.055,
+        2114.055,
     ];
-    for i in 0..4 {
-        assert!(
-            compare(r.dynamics.fz_n[i], fz[i]).1,
-            "Fz {i}: {}",
-            r.dynamics.fz_n[i]
-        );
+    for (i, &want) in fz.iter().enumerate() {
+        let got = r.dynamics.fz_n[i];
+        assert!(compare(got, want).1, "Fz {i}: {got}");
         assert_eq!(r.dynamics.fx_tire_n[i], 0.0);
         assert_eq!(r.dynamics.fy_tire_n[i], 0.0);
     }
@@ -399,3 +397,4 @@ fn s2_coasting_mf52() {
         .collect();
     run("S2 MF52", &mut start("ocd-mf52", 0.0, 0.0), &checks);
 }
+

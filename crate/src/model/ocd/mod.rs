@@ -14,7 +14,9 @@
 //! let mut model = OcdModel::new(&params).unwrap();
 //! model.reset(&InitialState { v_x_mps: 20.0, wheel_speed_radps: [20.0 / 0.3; 4] });
 //! model.step(0.0008);
-//! assert!(model.outputs().v_x_mps < 20.0);
+//! // The start-up transient of the lagged wheel speeds (spec §8.1): a_x ≈ −14.7 m/s².
+//! assert!(model.outputs().a_x_mps2 < -14.0);
+//! assert!(model.state()[gggv::model::ocd::state::VX] < 20.0);
 //! ```
 
 pub mod aero;

@@ -32,11 +32,13 @@ fn describe(v: &Value) -> String {
 }
 
 impl FromMap<'_> {
+    /// Removes `key` from the map (also after an error, so the keys left at the end are
+    /// exactly the unknown ones); `None` once an error has been recorded.
     fn take(&mut self, key: &str) -> Option<Value> {
+        let v = self.map.remove(key);
         if self.error.is_some() {
             return None;
         }
-        let v = self.map.remove(key);
         if v.is_none() {
             self.error = Some(format!("missing key `{key}`"));
         }

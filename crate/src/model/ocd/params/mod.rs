@@ -353,3 +353,6 @@ fn detect<K: Copy, const M: usize>(
         })
         .map(|(kind, _)| kind)
 }
+
+#[cfg(test)]
+mod tests;
