@@ -397,4 +397,3 @@ fn s2_coasting_mf52() {
         .collect();
     run("S2 MF52", &mut start("ocd-mf52", 0.0, 0.0), &checks);
 }
-
