@@ -73,7 +73,9 @@ export const STOP_REASONS = {
   speed_lost: 'the car could not hold its speed: the target is beyond what the tires can do',
   time_limit: 'the time limit was reached',
   kappa_not_positive: 'the gain test gave κ ≤ 0, so no ramp rate could be set',
+  kappa_not_steady: 'the lateral response to the gain-test step never became steady: the car is not open-loop stable near straight running',
   non_finite: 'the model diverged (values became non-finite)',
+  diverged: 'the model diverged (its accelerations passed 10 g)',
   no_stable_sample: 'no stable sample preceded the instability',
   cancelled: 'the run was cancelled',
 };

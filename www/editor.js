@@ -29,10 +29,15 @@ export const FIELDS = {
   'maneuver.pid_feedforward': ['Feedforward of drag and external force', ''],
   'maneuver.settle_v_tol_mps': ['Settled: |v − v_set| below', 'm/s'],
   'maneuver.settle_ax_tol_mps2': ['Settled: |mean a_x| below', 'm/s²'],
+  'maneuver.settle_signal': ['Settle test measures a_x from', ''],
+  'maneuver.step_test_v_tol_mps': ['Gain test goes on while |v − v_set| below', 'm/s'],
+  'maneuver.step_test_ax_tol_mps2': ['Gain test goes on while |mean a_x| below', 'm/s²'],
   'maneuver.mean_window_s': ['Moving-mean window', 's'],
   'maneuver.step_delta_rad': ['Gain-test steering step Δδ', 'rad'],
   'maneuver.step_rise_s': ['Gain-test rise time', 's'],
   'maneuver.step_read_s': ['κ read after', 's'],
+  'maneuver.step_steady_ay_rate_mps3': ['κ read once a_y changes slower than', 'm/s³'],
+  'maneuver.step_hold_max_s': ['Longest wait for a steady a_y', 's'],
   'maneuver.ramp_from_step': ['Ramp continues from the step angle', ''],
   'maneuver.step_return_s': ['Reference: step test lasts at least', 's'],
   'maneuver.step_return_ay_mps2': ['Reference: straight again below', 'm/s²'],
@@ -45,6 +50,7 @@ export const FIELDS = {
   'maneuver.delta_max_rad': ['Steering limit', 'rad'],
   'maneuver.speed_loss_mps': ['Speed lost: |v − v_set| above', 'm/s'],
   'maneuver.t_max_s': ['Time limit per run', 's'],
+  'maneuver.diverged_accel_mps2': ['Diverged: |a_x| or |a_y| above', 'm/s²'],
 };
 
 const GROUPS = [

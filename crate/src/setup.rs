@@ -9,7 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::maneuver::{DriveSettings, ManeuverSettings, Procedure};
-use crate::model::ValidationParams;
+use crate::model::ocd::BUILTIN_NAMES as OCD_BUILTINS;
+use crate::model::{OcdParams, ValidationParams};
 use crate::num::linspace;
 
 /// Largest grid a sweep accepts (runs).
@@ -20,38 +21,63 @@ pub const MAX_RUNS: usize = 1_000_000;
 pub enum ModelKind {
     /// The force-constrained validation model with the analytic circle.
     Validation,
+    /// The Open Car Dynamics double-track model: a built-in parameter set, or `ocd-file`
+    /// (parameters read from a file, all of them kept in the setup's `ocd.set`).
+    Ocd,
 }
 
+/// The model name of an OCD parameter set read from a file.
+pub const OCD_FILE: &str = "ocd-file";
+
 impl ModelKind {
-    /// Every model name accepted by `--model`.
-    pub const NAMES: &'static [&'static str] = &["validation"];
+    /// Every built-in model name accepted by `--model` (besides a path to an OCD JSON file).
+    pub const NAMES: &'static [&'static str] = &[
+        "validation",
+        OCD_BUILTINS[0],
+        OCD_BUILTINS[1],
+        OCD_BUILTINS[2],
+        OCD_BUILTINS[3],
+    ];
 
     /// Parses a `--model` name.
     pub fn parse(name: &str) -> Result<Self> {
         match name {
             "validation" => Ok(ModelKind::Validation),
+            n if OCD_BUILTINS.contains(&n) || n == OCD_FILE => Ok(ModelKind::Ocd),
             _ => Err(Error::invalid(
                 "model",
                 name,
-                format!("allowed: {}", Self::NAMES.join(", ")),
+                format!(
+                    "allowed: {}, or the path of an OCD DOUBLE_TRACK .json file",
+                    Self::NAMES.join(", ")
+                ),
             )),
         }
     }
 
-    /// The model's default integration step [s].
+    /// The model's default integration step [s]: 4 ms for the validation model, 2 ms for the
+    /// double-track model (accurate to 80 m/s; see the README's step-size check).
     pub fn default_dt_s(self) -> f64 {
         match self {
             ModelKind::Validation => 0.004,
+            ModelKind::Ocd => 0.002,
         }
     }
 
     /// The manoeuvre defaults for this model: the procedure's preset with the model's step.
     /// gggv starts the PID at once on the validation model, which has no start-up transient
-    /// (the 0.1 s coast of the reference only costs a speed error the PID must recover).
+    /// (the 0.1 s coast of the reference only costs a speed error the PID must recover); the
+    /// double-track model keeps the 0.1 s, which its lagged wheel speeds need to settle.
     pub fn maneuver_defaults(self, procedure: Procedure) -> ManeuverSettings {
         let mut m = ManeuverSettings::preset(procedure, self.default_dt_s());
-        if procedure == Procedure::Gggv && self == ModelKind::Validation {
-            m.wait_pid_s = 0.0;
+        if procedure == Procedure::Gggv {
+            match self {
+                ModelKind::Validation => m.wait_pid_s = 0.0,
+                // F_x errors matter less at the double-track model's rounded envelope ends,
+                // and its tire and wheel modes settle slowly to the last digits: 1e-3 changes
+                // a_y,max by < 1e-6 relative against 1e-5 at a_x = 0, for 20 % fewer steps.
+                ModelKind::Ocd => m.settle_ax_tol_mps2 = 1e-3,
+            }
         }
         m
     }
@@ -286,6 +312,15 @@ impl Grid {
     }
 }
 
+/// Parameters of the OCD double-track model, as OCD keys over the named base set.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OcdSetup {
+    /// OCD parameters by their upstream keys, applied over the built-in set the model names
+    /// (for `ocd-file`: every key of the file).
+    pub set: std::collections::BTreeMap<String, serde_json::Value>,
+}
+
 /// Everything needed to reproduce a sweep.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -294,6 +329,9 @@ pub struct Setup {
     pub model: String,
     /// Parameters of the validation model.
     pub validation: ValidationParams,
+    /// Parameters of the double-track model (used when `model` is an OCD model).
+    #[serde(default)]
+    pub ocd: OcdSetup,
     /// The grid.
     pub grid: Grid,
     /// The manoeuvre's constants, including the step `dt_s`.
@@ -313,10 +351,17 @@ impl Setup {
     pub fn defaults(kind: ModelKind, procedure: Procedure) -> Self {
         let name = match kind {
             ModelKind::Validation => "validation",
+            ModelKind::Ocd => OCD_BUILTINS[0],
         };
+        Self::defaults_for(name, kind, procedure)
+    }
+
+    /// The defaults for the model called `name` (of kind `kind`).
+    pub fn defaults_for(name: &str, kind: ModelKind, procedure: Procedure) -> Self {
         Self {
             model: name.to_string(),
             validation: ValidationParams::default(),
+            ocd: OcdSetup::default(),
             grid: Grid::default(),
             maneuver: kind.maneuver_defaults(procedure),
             drive: DriveSettings::default(),
@@ -328,10 +373,36 @@ impl Setup {
         ModelKind::parse(&self.model)
     }
 
+    /// The OCD parameters this setup describes: the named built-in set with `ocd.set`
+    /// applied, or (for `ocd-file`) `ocd.set` alone. Errors name the OCD key.
+    pub fn ocd_params(&self) -> Result<OcdParams> {
+        if self.model == OCD_FILE {
+            let map = self
+                .ocd
+                .set
+                .iter()
+                .map(|(k, v)| (k.clone(), v.clone()))
+                .collect();
+            return OcdParams::from_map(map);
+        }
+        let mut p = OcdParams::builtin(&self.model).ok_or_else(|| {
+            Error::invalid(
+                "model",
+                &self.model,
+                format!("allowed: {}", ModelKind::NAMES.join(", ")),
+            )
+        })?;
+        for (key, value) in &self.ocd.set {
+            p.set(key, &value.to_string())?;
+        }
+        Ok(p)
+    }
+
     /// Checks everything; the error names the first bad field.
     pub fn validate(&self) -> Result<()> {
         match self.model_kind()? {
             ModelKind::Validation => self.validation.validate()?,
+            ModelKind::Ocd => self.ocd_params()?.validate()?,
         }
         self.grid.validate()?;
         self.maneuver.validate()?;
@@ -394,11 +465,28 @@ impl Setup {
             let (key, raw) = set
                 .split_once('=')
                 .ok_or_else(|| bad("expected KEY=VALUE, e.g. validation.mass_kg=900".into()))?;
+            let key = key.trim();
+            if self.model_kind()? == ModelKind::Ocd && is_ocd_key(key) {
+                // An OCD parameter by its upstream key: checked now, kept in ocd.set.
+                let mut params = self.ocd_params()?;
+                params.set(key, raw.trim())?;
+                let stored = params
+                    .to_json_map()
+                    .into_iter()
+                    .filter(|(k, _)| k == key || key.contains(".*.") && matches_wheel(key, k));
+                for (k, v) in stored {
+                    value["ocd"]["set"][k.as_str()] = v;
+                }
+                continue;
+            }
             let mut slot = &mut value;
-            for part in key.trim().split('.') {
-                slot = slot
-                    .get_mut(part)
-                    .ok_or_else(|| bad(format!("there is no setting '{key}'")))?;
+            for part in key.split('.') {
+                slot = slot.get_mut(part).ok_or_else(|| {
+                    bad(format!(
+                        "there is no setting '{key}' (setup keys as in gggv.json's \"setup\"; \
+                         OCD parameters by their upstream keys for an OCD model)"
+                    ))
+                })?;
             }
             let raw = raw.trim();
             *slot = match slot {
@@ -426,6 +514,25 @@ impl Setup {
             message,
         })
     }
+}
+
+/// Whether `key` names an OCD parameter (by the upstream key prefixes).
+fn is_ocd_key(key: &str) -> bool {
+    [
+        "vehicle_dynamics_double_track.",
+        "drivetrain.",
+        "steering_actuator.",
+        "initial_state.",
+        "integration_step_size_s",
+    ]
+    .iter()
+    .any(|p| key.starts_with(p))
+}
+
+/// Whether the concrete key `k` is one wheel's instance of the `*` key `pattern`.
+fn matches_wheel(pattern: &str, k: &str) -> bool {
+    let (head, tail) = pattern.split_once(".*.").unwrap_or((pattern, ""));
+    k.starts_with(head) && k.ends_with(tail) && k.len() > head.len() + tail.len()
 }
 
 /// Deserialises a setup, naming the key path of the first bad value.

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::maneuver::{self, RunResult, Target, TimeSeries};
-use crate::model::{PointMassValidation, VehicleModel};
+use crate::model::{OcdModel, PointMassValidation, VehicleModel};
 use crate::setup::{GridValues, ModelKind, Setup};
 
 /// Progress callback: (runs done, total).
@@ -47,6 +47,8 @@ pub struct SweepResult {
 pub enum PreparedModel {
     /// The validation model.
     Validation(PointMassValidation),
+    /// The OCD double-track model.
+    Ocd(OcdModel),
 }
 
 impl PreparedModel {
@@ -56,6 +58,7 @@ impl PreparedModel {
             ModelKind::Validation => {
                 PreparedModel::Validation(PointMassValidation::new(setup.validation)?)
             }
+            ModelKind::Ocd => PreparedModel::Ocd(OcdModel::new(&setup.ocd_params()?)?),
         })
     }
 
@@ -86,6 +89,7 @@ impl PreparedModel {
         }
         match self {
             PreparedModel::Validation(m) => go(m, setup, target, record, cancel),
+            PreparedModel::Ocd(m) => go(m, setup, target, record, cancel),
         }
     }
 }

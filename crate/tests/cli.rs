@@ -299,3 +299,178 @@ fn bench_json_has_the_documented_keys_and_nothing_else() {
     assert!(v["validation_sweep_cpu_s"]["threads_1"].as_f64().unwrap() > 0.0);
     assert!(v["validation_sweep_cpu_s"]["threads_all"].as_f64().unwrap() > 0.0);
 }
+
+/// An OCD parameter file with one change: `edit` gets the parsed JSON object.
+fn ocd_file(
+    name: &str,
+    edit: impl FnOnce(&mut serde_json::Map<String, serde_json::Value>),
+) -> PathBuf {
+    let base = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/ocd/OCD_Vehicle_WHEEL_TORQUE__PT1__DOUBLE_TRACK__MF52__DEFAULT.json"
+    );
+    let mut map: serde_json::Map<String, serde_json::Value> =
+        serde_json::from_str(&read(Path::new(base))).unwrap();
+    edit(&mut map);
+    let dir = temp_dir(&format!("ocd-file-{name}"));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{name}.json"));
+    std::fs::write(&path, serde_json::to_string_pretty(&map).unwrap()).unwrap();
+    path
+}
+
+#[test]
+fn ocd_models_run_from_the_cli_and_from_a_file() {
+    let out = temp_dir("ocd-run");
+    let builtin = gggv(&[
+        "run",
+        "--model",
+        "ocd-mf52",
+        "--v",
+        "40",
+        "--gz",
+        "9.81",
+        "--ax",
+        "0",
+        "--dt",
+        "0.004",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ok(&builtin);
+    let file = ocd_file("unchanged", |_| {});
+    let from_file = gggv(&[
+        "run",
+        "--model",
+        file.to_str().unwrap(),
+        "--v",
+        "40",
+        "--gz",
+        "9.81",
+        "--ax",
+        "0",
+        "--dt",
+        "0.004",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ok(&from_file);
+    // The same parameters give the same result, and it is the reference's 12.6685 m/s².
+    assert_eq!(builtin.stdout, from_file.stdout);
+    assert!(String::from_utf8_lossy(&builtin.stdout).contains("a_y cosβ = 12.6685"));
+    // Above 40 m/s a 4 ms step is too coarse for the double-track model: a warning says so.
+    let fast = gggv(&[
+        "run",
+        "--model",
+        "ocd-mf-simple",
+        "--v",
+        "60",
+        "--dt",
+        "0.004",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ok(&fast);
+    assert!(String::from_utf8_lossy(&fast.stderr).contains("warning: dt = 0.004"));
+    // --set by OCD key changes the car (a heavier car of the same tires holds less a_y).
+    let heavy = gggv(&[
+        "run",
+        "--model",
+        "ocd-mf52",
+        "--v",
+        "40",
+        "--dt",
+        "0.004",
+        "--set",
+        "vehicle_dynamics_double_track.mass_vehicle_kg=900",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ok(&heavy);
+    assert_ne!(heavy.stdout, builtin.stdout);
+}
+
+#[test]
+fn bad_ocd_parameter_files_and_sets_are_refused_naming_the_key() {
+    let out = temp_dir("ocd-bad");
+    let o = out.to_str().unwrap();
+    let mass = "vehicle_dynamics_double_track.mass_vehicle_kg";
+    let vel = "vehicle_dynamics_double_track.aerodynamics.c_l_velocity_scaling.vel_mps";
+    let dcl = "vehicle_dynamics_double_track.aerodynamics.c_l_velocity_scaling.delta_c_l";
+    let cases: Vec<(PathBuf, &str)> = vec![
+        (
+            ocd_file("unknown", |m| {
+                drop(m.insert(
+                    "vehicle_dynamics_double_track.warp_factor".into(),
+                    1.0.into(),
+                ))
+            }),
+            "warp_factor",
+        ),
+        (ocd_file("missing", |m| drop(m.remove(mass))), mass),
+        (
+            ocd_file("type", |m| drop(m.insert(mass.into(), "heavy".into()))),
+            mass,
+        ),
+        (
+            ocd_file("massless", |m| drop(m.insert(mass.into(), 0.0.into()))),
+            mass,
+        ),
+        (
+            ocd_file("breakpoints", |m| {
+                drop(m.insert(vel.into(), serde_json::json!([50.0, 10.0])))
+            }),
+            vel,
+        ),
+        (
+            ocd_file("lengths", |m| {
+                drop(m.insert(dcl.into(), serde_json::json!([0.0, 0.1, 0.2])))
+            }),
+            "delta_c_l",
+        ),
+        (
+            ocd_file("single", |m| {
+                m.clear();
+                m.insert(
+                    "vehicle_dynamics_single_track.aerodynamics.A_m2".into(),
+                    1.0.into(),
+                );
+            }),
+            "SINGLE_TRACK",
+        ),
+    ];
+    for (file, words) in &cases {
+        assert_refused(
+            &["sweep", "--model", file.to_str().unwrap(), "--out", o],
+            &[words],
+        );
+    }
+    assert_refused(
+        &[
+            "sweep",
+            "--model",
+            "ocd-mf52",
+            "--set",
+            &format!("{mass}=-5"),
+            "--out",
+            o,
+        ],
+        &[mass, "-5"],
+    );
+    assert_refused(
+        &[
+            "sweep",
+            "--model",
+            "ocd-mf52",
+            "--set",
+            "vehicle_dynamics_double_track.warp_factor=9",
+            "--out",
+            o,
+        ],
+        &["warp_factor"],
+    );
+    assert_refused(
+        &["sweep", "--model", "/nonexistent/car.json", "--out", o],
+        &["/nonexistent/car.json"],
+    );
+}

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 
 pub use filters::MovingMean;
 pub use pid::SpeedPid;
-pub use settings::{DriveSettings, ManeuverSettings, Procedure};
+pub use settings::{DriveSettings, ManeuverSettings, Procedure, SettleSignal};
 
 use crate::model::{InitialState, Inputs, VehicleModel};
 
@@ -89,8 +89,12 @@ pub enum StopReason {
     TimeLimit,
     /// The gain test gave κ ≤ 0 (or not finite).
     KappaNotPositive,
+    /// The lateral response to the gain-test step never became steady.
+    KappaNotSteady,
     /// The model's outputs became non-finite (the simulation diverged).
     NonFinite,
+    /// The model's accelerations passed `diverged_accel_mps2` (the simulation diverged).
+    Diverged,
     /// Instability was detected but no ramp sample was stable before it.
     NoStableSample,
     /// The caller cancelled the run.
@@ -107,7 +111,9 @@ impl StopReason {
             StopReason::SpeedLost => "speed_lost",
             StopReason::TimeLimit => "time_limit",
             StopReason::KappaNotPositive => "kappa_not_positive",
+            StopReason::KappaNotSteady => "kappa_not_steady",
             StopReason::NonFinite => "non_finite",
+            StopReason::Diverged => "diverged",
             StopReason::NoStableSample => "no_stable_sample",
             StopReason::Cancelled => "cancelled",
         }
@@ -226,6 +232,8 @@ struct LimitSample {
 /// What the next step needs of the previous sample.
 #[derive(Clone, Copy, Debug)]
 struct Previous {
+    v: f64,
+    ay_vf: f64,
     ay: f64,
     ax: f64,
     yaw_err: f64,
@@ -294,6 +302,9 @@ pub fn run<M: VehicleModel>(
     );
     let mut mean_ax = MovingMean::new(n_mean as usize);
     let mut mean_yaw_err = MovingMean::new(n_mean as usize);
+    let mut window_v = MovingMean::new(n_mean as usize);
+    let mut window_ay = MovingMean::new(n_mean as usize);
+    let n_hold_max = s.steps(s.step_hold_max_s);
 
     if let Some(ts) = record.as_deref_mut() {
         ts.signal_names = model.signal_names().iter().map(|n| n.to_string()).collect();
@@ -331,20 +342,31 @@ pub fn run<M: VehicleModel>(
         if !finite {
             break (Status::Failed, StopReason::NonFinite, None);
         }
+        let limit = s.diverged_accel_mps2;
+        if limit > 0.0 && (out.a_x_mps2.abs() > limit || out.a_y_mps2.abs() > limit) {
+            break (Status::Failed, StopReason::Diverged, None);
+        }
         let d = derive(&out);
         let yaw_err_sample = out.yaw_rate_radps - d.ay_vf / d.v;
 
         // Moving means over the samples [i − N, i): push the previous sample.
         let (mut yaw_err, mut yaw_err_rate, mut ax_mean_valid, mut ax_mean) =
             (0.0, 0.0, false, 0.0);
+        let mut ay_rate = f64::INFINITY; // rate of a_y·cosβ over the window [m/s³]
         if let Some(p) = prev {
             let old_err = mean_yaw_err.push(p.yaw_err);
+            let old_v = window_v.push(p.v);
+            let old_ay = window_ay.push(p.ay_vf);
             mean_ax.push(p.ax);
             if i > n_mean {
                 yaw_err = mean_yaw_err.mean().abs();
                 yaw_err_rate = (p.yaw_err - old_err).abs() * inv_window_dt;
                 ax_mean_valid = true;
-                ax_mean = mean_ax.mean();
+                ay_rate = (p.ay_vf - old_ay) * inv_window_dt;
+                ax_mean = match s.settle_signal {
+                    SettleSignal::Speed => (p.v - old_v) * inv_window_dt,
+                    SettleSignal::ModelAx => mean_ax.mean(),
+                };
             }
         }
 
@@ -358,10 +380,13 @@ pub fn run<M: VehicleModel>(
         let fz_ext = ramp_in * fz_ext_full;
 
         let speed_err = v_set - d.v;
-        let settled = i > full_ext
-            && speed_err.abs() < s.settle_v_tol_mps
-            && ax_mean_valid
-            && ax_mean.abs() < s.settle_ax_tol_mps2;
+        let within = |v_tol: f64, ax_tol: f64| {
+            i > full_ext && speed_err.abs() < v_tol && ax_mean_valid && ax_mean.abs() < ax_tol
+        };
+        // Strict: gates the start of the gain test and of the ramp.
+        let settled = within(s.settle_v_tol_mps, s.settle_ax_tol_mps2);
+        // Calm: what the gain test needs to go on (the step itself disturbs a_x a little).
+        let calm = within(s.step_test_v_tol_mps, s.step_test_ax_tol_mps2);
 
         let active = wait_pid == 0 || i > wait_pid;
         if active && speed_err.abs() > s.speed_loss_mps {
@@ -390,8 +415,8 @@ pub fn run<M: VehicleModel>(
                     ay_at_step_start = d.ay_vf;
                 }
             }
-            // Restart: κ is only ever read on a settled car.
-            Phase::StepTest if !settled => {
+            // Restart: κ is only ever read on a settled, calm car.
+            Phase::StepTest if !calm => {
                 phase = Phase::Settle;
                 delta = 0.0;
             }
@@ -399,7 +424,12 @@ pub fn run<M: VehicleModel>(
         }
         if phase == Phase::StepTest {
             let k = i - phase_start;
-            if k >= n_read {
+            let steady =
+                s.step_steady_ay_rate_mps3 <= 0.0 || ay_rate.abs() < s.step_steady_ay_rate_mps3;
+            if !steady && k >= n_read + n_hold_max {
+                break (Status::Failed, StopReason::KappaNotSteady, None);
+            }
+            if k >= n_read && steady {
                 let measured = (d.ay_vf - ay_at_step_start) / s.step_delta_rad;
                 kappa = Some(measured);
                 if !(measured.is_finite() && measured > 0.0) {
@@ -500,6 +530,8 @@ pub fn run<M: VehicleModel>(
         }
 
         prev = Some(Previous {
+            v: d.v,
+            ay_vf: d.ay_vf,
             ay: out.a_y_mps2,
             ax: out.a_x_mps2,
             yaw_err: yaw_err_sample,

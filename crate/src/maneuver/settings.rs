@@ -31,6 +31,21 @@ impl std::str::FromStr for Procedure {
     }
 }
 
+/// Which acceleration the settle test looks at.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SettleSignal {
+    /// The change of the speed over the moving-mean window, Δv / Δt (gggv): the car's true
+    /// net acceleration, whatever the model reports.
+    #[default]
+    Speed,
+    /// The moving mean of the a_x the model reports (the reference). The double-track model
+    /// reports a_x from its 6th Runge-Kutta stage, which keeps a steady offset on a car at
+    /// constant speed (3e-4 m/s² at 40 m/s, 3e-3 at 50 m/s braking, 4 ms), so a tight
+    /// tolerance on it can never pass.
+    ModelAx,
+}
+
 /// Constants of one QSS ramp-steer run. Times are in seconds of simulated time and are
 /// converted to whole steps of `dt_s` (rounded up).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -49,10 +64,9 @@ pub struct ManeuverSettings {
     /// 8 s at 4 ms), or less with `ext_force_ramp_rate_mps3`.
     pub ext_force_ramp_s: f64,
     /// When > 0, the external forces ramp in at this rate of emulated acceleration
-    /// max(|a_x|, |g̃ − 9.81|) [m/s³], but never longer than `ext_force_ramp_s`. gggv: 2.5,
-    /// the reference's own rate at |a_x| = 20, so no run sees a faster force change than the
-    /// reference's runs near the envelope, and runs with small a_x do not wait 8 s. 0: the
-    /// reference's fixed duration.
+    /// max(|a_x|, |g̃ − 9.81|) [m/s³], but never longer than `ext_force_ramp_s`. gggv: 10;
+    /// the feedforward cancels the force as it is applied, so the PID sees no lag and runs
+    /// with small a_x do not wait 8 s. 0: the reference's fixed duration.
     pub ext_force_ramp_rate_mps3: f64,
     /// Speed PID proportional gain [N·m per m/s].
     pub pid_kp: f64,
@@ -75,20 +89,43 @@ pub struct ManeuverSettings {
     /// Settled when |v − v_set| is below this [m/s]. Reference 0.05; gggv 0.01, because the
     /// ramp must not start before F_x has converged near the force limit (§5).
     pub settle_v_tol_mps: f64,
+    /// The acceleration the settle tests use (gggv: the speed's change; reference: the
+    /// model's a_x output).
+    pub settle_signal: SettleSignal,
     /// Settled when |mean a_x| is below this [m/s²]. Reference 0.1; gggv 1e-5. Near the ends
     /// of the envelope a_y,max = √(a_max² − F_x²/m²) magnifies an F_x error by F_x/(m a_y)
     /// (16× at a_x = 17.96), and the PID converges from one side, so the ramp must start on a
     /// converged F_x; 1e-5 costs 4 % more steps than 1e-3 and cuts the largest error on the
     /// default grid from 3.7e-4 to 3.7e-6 m/s².
     pub settle_ax_tol_mps2: f64,
+    /// During the gain test the car stays "settled" while |v − v_set| is below this [m/s];
+    /// otherwise the test restarts. 0.05 (the reference's settle tolerance) in both presets:
+    /// the steering step itself adds tire drag, which the strict `settle_*` tolerances of the
+    /// ramp start would count as a disturbance and restart the test forever; κ only sets the
+    /// ramp rate, so it needs a calm car, not a converged one.
+    pub step_test_v_tol_mps: f64,
+    /// During the gain test the car stays "settled" while |mean a_x| is below this [m/s²]
+    /// (0.1, the reference's settle tolerance).
+    pub step_test_ax_tol_mps2: f64,
     /// Length of the moving means of a_x, ψ̇ and ψ̇_ss [s] (`mean_s`, 0.15 s).
     pub mean_window_s: f64,
     /// Steering step of the gain test Δδ [rad] (0.001).
     pub step_delta_rad: f64,
-    /// The step rises linearly to Δδ over this time [s] (1.5 s).
+    /// The step rises linearly to Δδ over this time [s] (reference 1.5 s; gggv 1.0 s).
     pub step_rise_s: f64,
-    /// κ is read this long after the gain test began [s] (3.0 s).
+    /// κ is read this long after the gain test began [s] (reference 3.0 s; gggv 2.0 s, with
+    /// the steadiness check below guarding against reading a response that still moves; κ
+    /// only sets the ramp rate).
     pub step_read_s: f64,
+    /// κ is read only once a_y·cosβ has changed by less than this rate over the moving-mean
+    /// window [m/s³] (gggv 0.05, 5 % of the target ramp rate): a gain read on a lateral
+    /// response that is still moving is no gain. The hold is extended by up to
+    /// `step_hold_max_s`; a response that never settles (a car that is not open-loop stable
+    /// near straight running, e.g. under hard braking) leaves κ unmeasured and the run
+    /// `failed`. 0 turns the check off (reference).
+    pub step_steady_ay_rate_mps3: f64,
+    /// Longest extension of the gain-test hold while waiting for a steady response [s] (3).
+    pub step_hold_max_s: f64,
     /// After the gain test, the ramp continues from Δδ (gggv) instead of returning to 0 and
     /// waiting for a_y to decay (reference). The car is settled at Δδ, so nothing is lost
     /// but about 4 s of simulated time per run.
@@ -119,16 +156,25 @@ pub struct ManeuverSettings {
     pub speed_loss_mps: f64,
     /// Time limit of one run [s] (300).
     pub t_max_s: f64,
+    /// A body acceleration beyond this [m/s²] means the simulation diverged (no car holds
+    /// 10 g): the run is `failed`, not `infeasible` (gggv; the reference has no such check
+    /// and reports a diverging model as having lost its speed). 0 turns the check off.
+    pub diverged_accel_mps2: f64,
 }
 
 impl Default for ManeuverSettings {
     fn default() -> Self {
         Self {
             procedure: Procedure::Gggv,
-            ext_force_ramp_rate_mps3: 2.5,
+            ext_force_ramp_rate_mps3: 10.0,
             pid_feedforward: true,
+            step_rise_s: 1.0,
+            step_read_s: 2.0,
             settle_v_tol_mps: 0.01,
             settle_ax_tol_mps2: 1e-5,
+            settle_signal: SettleSignal::Speed,
+            step_steady_ay_rate_mps3: 0.05,
+            diverged_accel_mps2: 100.0,
             ramp_from_step: true,
             ..Self::reference()
         }
@@ -153,10 +199,15 @@ impl ManeuverSettings {
             pid_feedforward: false,
             settle_v_tol_mps: 0.05,
             settle_ax_tol_mps2: 0.1,
+            settle_signal: SettleSignal::ModelAx,
+            step_test_v_tol_mps: 0.05,
+            step_test_ax_tol_mps2: 0.1,
             mean_window_s: 0.15,
             step_delta_rad: 0.001,
             step_rise_s: 1.5,
             step_read_s: 3.0,
+            step_steady_ay_rate_mps3: 0.0,
+            step_hold_max_s: 3.0,
             ramp_from_step: false,
             step_return_s: 6.0,
             step_return_ay_mps2: 0.01,
@@ -169,6 +220,7 @@ impl ManeuverSettings {
             delta_max_rad: 1.0,
             speed_loss_mps: 5.0,
             t_max_s: 300.0,
+            diverged_accel_mps2: 0.0,
         }
     }
 
@@ -203,6 +255,8 @@ impl ManeuverSettings {
         p("torque_max_nm", self.torque_max_nm)?;
         p("settle_v_tol_mps", self.settle_v_tol_mps)?;
         p("settle_ax_tol_mps2", self.settle_ax_tol_mps2)?;
+        p("step_test_v_tol_mps", self.step_test_v_tol_mps)?;
+        p("step_test_ax_tol_mps2", self.step_test_ax_tol_mps2)?;
         p("mean_window_s", self.mean_window_s)?;
         error::within("maneuver.step_delta_rad", self.step_delta_rad, 1e-7, 0.1)?;
         nn("step_rise_s", self.step_rise_s)?;
@@ -216,6 +270,8 @@ impl ManeuverSettings {
                 ),
             ));
         }
+        nn("step_steady_ay_rate_mps3", self.step_steady_ay_rate_mps3)?;
+        nn("step_hold_max_s", self.step_hold_max_s)?;
         nn("step_return_s", self.step_return_s)?;
         p("step_return_ay_mps2", self.step_return_ay_mps2)?;
         p("target_ay_rate_mps3", self.target_ay_rate_mps3)?;
@@ -227,6 +283,7 @@ impl ManeuverSettings {
         p("delta_max_rad", self.delta_max_rad)?;
         p("speed_loss_mps", self.speed_loss_mps)?;
         error::within("maneuver.t_max_s", self.t_max_s, 1.0, 3600.0)?;
+        nn("diverged_accel_mps2", self.diverged_accel_mps2)?;
         Ok(())
     }
 

@@ -11,7 +11,8 @@ use std::time::Instant;
 use clap::{Args, Parser, Subcommand};
 use gggv::export::{self, Summary};
 use gggv::maneuver::{Procedure, RunResult, Target, TimeSeries};
-use gggv::setup::{ModelKind, Range, Setup};
+use gggv::model::OcdParams;
+use gggv::setup::{ModelKind, Range, Setup, OCD_FILE};
 use gggv::sweep::{self, Hooks};
 
 /// g-g-g-v diagrams by quasi-steady-state black-box simulation.
@@ -38,11 +39,14 @@ enum Command {
 /// Options shared by `sweep` and `run`.
 #[derive(Args)]
 struct Common {
-    /// Vehicle model: validation (the force-constrained model with the analytic circle).
-    /// Optional with --config.
+    /// Vehicle model: validation (the force-constrained model with the analytic circle);
+    /// ocd-mf52, ocd-mf-simple, ocd-mf-simple-extended, ocd-linear (the Open Car Dynamics
+    /// double-track race car with that tire model, built in); or the path of an OCD
+    /// DOUBLE_TRACK parameter file (.json). Optional with --config.
     #[arg(long, value_name = "NAME")]
     model: Option<String>,
-    /// Integration step [s]. Default per model: 0.004 for validation.
+    /// Integration step [s]. Default per model: 0.004 for validation, 0.002 for the OCD
+    /// models (above 40 m/s a step over 2 ms loses accuracy; gggv warns).
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     dt: Option<String>,
     /// Settings file: TOML with the keys of gggv.json's "setup", or the gggv.json of an
@@ -54,9 +58,18 @@ struct Common {
     #[arg(long, value_name = "NAME")]
     procedure: Option<String>,
     /// Override one setting by its key in gggv.json's "setup", e.g.
-    /// --set validation.mass_kg=900 or --set maneuver.target_ay_rate_mps3=0.5. Repeatable.
+    /// --set validation.mass_kg=900 or --set maneuver.target_ay_rate_mps3=0.5, or one OCD
+    /// parameter by its upstream key, e.g.
+    /// --set vehicle_dynamics_double_track.mass_vehicle_kg=850 (tire keys take * for all four
+    /// wheels; tables take [a, b, ...]). Repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
+    /// Share of drive torque on the rear axle (OCD cDiff; 1 = rear-wheel drive) [0..1].
+    #[arg(long, value_name = "SHARE", allow_hyphen_values = true)]
+    cdiff: Option<String>,
+    /// Share of brake torque on the front axle (brake balance) [0..1].
+    #[arg(long, value_name = "SHARE", allow_hyphen_values = true)]
+    brake_balance: Option<String>,
     /// Output directory (created if missing).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
@@ -118,6 +131,12 @@ struct BenchArgs {
 }
 
 fn main() -> ExitCode {
+    // Like other Unix tools, end quietly when stdout is a closed pipe (`gggv run … | head`).
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Sweep(a) => cmd_sweep(a),
@@ -142,7 +161,9 @@ fn load_setup(c: &Common) -> Result<Setup, String> {
         .transpose()
         .map_err(err)?;
     if let Some(m) = &c.model {
-        ModelKind::parse(m).map_err(err)?;
+        if !(m.ends_with(".json") || m.contains('/')) {
+            ModelKind::parse(m).map_err(err)?;
+        }
     }
     let (text, source) = match &c.config {
         Some(path) => (
@@ -152,7 +173,30 @@ fn load_setup(c: &Common) -> Result<Setup, String> {
         ),
         None => ("{}".to_string(), "the defaults".to_string()),
     };
-    let mut setup = Setup::from_text(&text, &source, c.model.as_deref(), procedure).map_err(err)?;
+    // A model given as a file: an OCD parameter set, kept whole in the setup.
+    let file_params = match c.model.as_deref() {
+        Some(m) if m.ends_with(".json") || m.contains('/') => {
+            let text =
+                std::fs::read_to_string(m).map_err(|e| format!("cannot read --model {m}: {e}"))?;
+            Some(OcdParams::from_json_str(&text, m).map_err(err)?)
+        }
+        _ => None,
+    };
+    let model_name = if file_params.is_some() {
+        Some(OCD_FILE)
+    } else {
+        c.model.as_deref()
+    };
+    let mut setup = Setup::from_text(&text, &source, model_name, procedure).map_err(err)?;
+    if let Some(p) = file_params {
+        setup.ocd.set = p.to_json_map().into_iter().collect();
+    }
+    if let Some(x) = &c.cdiff {
+        setup.drive.rear_drive_share = parse_number("--cdiff", x)?;
+    }
+    if let Some(x) = &c.brake_balance {
+        setup.drive.brake_front_share = parse_number("--brake-balance", x)?;
+    }
     if let Some(dt) = &c.dt {
         setup.maneuver.dt_s = parse_number("--dt", dt)?;
     }
@@ -205,6 +249,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
         return Err("invalid --threads = 0: must be a whole number >= 1".into());
     }
     setup.validate().map_err(err)?;
+    warn_about_step(&setup, setup.grid.v.max, setup.grid.gz.max);
     prepare_out(&a.common.out)?;
 
     let total = setup.grid.values().map_err(err)?.len();
@@ -248,6 +293,20 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// The double-track model loses accuracy above 40 m/s, and under high vertical load, with
+/// steps over 2 ms (spec §8.10; at g̃ = 14, 40 m/s, 4 ms it reports a false oversteer).
+fn warn_about_step(setup: &Setup, v_max: f64, gz_max: f64) {
+    let coarse = setup.model_kind() == Ok(ModelKind::Ocd) && setup.maneuver.dt_s > 0.002 + 1e-12;
+    if coarse && (v_max > 40.0 || gz_max > 12.0) {
+        eprintln!(
+            "warning: dt = {} s with v up to {v_max} m/s and g̃ up to {gz_max} m/s²: the double-track model \
+             needs dt <= 0.002 s above 40 m/s or g̃ = 12 m/s² to be accurate (about 7 % yaw-rate error at \
+             80 m/s with 4 ms); see the README's step-size check",
+            setup.maneuver.dt_s
+        );
+    }
+}
+
 fn cmd_run(a: RunArgs) -> Result<(), String> {
     let setup = load_setup(&a.common)?;
     let target = Target {
@@ -255,6 +314,7 @@ fn cmd_run(a: RunArgs) -> Result<(), String> {
         v_mps: parse_number("--v", &a.v)?,
         ax_mps2: parse_number("--ax", &a.ax)?,
     };
+    warn_about_step(&setup, target.v_mps, target.gz_mps2);
     prepare_out(&a.common.out)?;
     let (result, ts) = sweep::run_single(&setup, &target).map_err(err)?;
     write(&a.common.out, "timeseries.csv", &timeseries_csv(&ts))?;

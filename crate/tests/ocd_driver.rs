@@ -57,25 +57,9 @@ fn mf52_reference_procedure_1ms() {
     assert_close_to(&run("ocd-mf52", &s), 12.668533, 1e-6);
 }
 
-/// gggv's procedure with a settle tolerance on a_x the OCD model can meet during the gain
-/// test (see `mf52_gggv_default_procedure`).
+/// gggv's default procedure (settle test on the speed's change, steadiness check in the
+/// gain test) at 4 ms lands on the same value.
 #[test]
-fn mf52_gggv_procedure_with_looser_ax_settle() {
-    let s = ManeuverSettings {
-        dt_s: 0.004,
-        wait_pid_s: 0.1,
-        settle_ax_tol_mps2: 1e-3,
-        ..ManeuverSettings::default()
-    };
-    assert_close_to(&run("ocd-mf52", &s), 12.668517, 2e-3);
-}
-
-/// gggv's default procedure never completes the gain test on this model: the 1 mrad steering
-/// step adds tire drag, |mean a_x| rises to ~4e-5 m/s² while the PID re-converges, the settle
-/// test (1e-5) fails, and the driver goes back to `Settle` and restarts the test, until the
-/// time limit. This is a property of the driver's settings, not of the model.
-#[test]
-#[ignore = "gggv's default settle_ax_tol_mps2 = 1e-5 restarts the gain test forever on OCD"]
 fn mf52_gggv_default_procedure() {
     let s = ManeuverSettings {
         dt_s: 0.004,
@@ -95,5 +79,11 @@ fn diverging_linear_model_fails_the_run() {
     };
     let r = run("ocd-linear", &s);
     assert_eq!(r.status, Status::Failed, "{r:?}");
-    assert_eq!(r.stop_reason, maneuver::StopReason::NonFinite, "{r:?}");
+    assert!(
+        matches!(
+            r.stop_reason,
+            maneuver::StopReason::NonFinite | maneuver::StopReason::Diverged
+        ),
+        "{r:?}"
+    );
 }
