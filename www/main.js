@@ -6,6 +6,7 @@
 
 import init, * as W from './pkg-st/gggv_web.js';
 import { Editor } from './editor.js';
+import { OcdEditor } from './ocd-editor.js';
 import { PHASES, STATUS, STOP_REASONS, nearest, toData, wireDownloads } from './charts.js';
 
 const $ = (id) => document.getElementById(id);
@@ -141,8 +142,20 @@ function onWorkerMessage(e) {
 
 // ---------------------------------------------------------------- editor and share link
 
+// The two editors: the general settings, and the double-track parameters (OCD models only).
+const parseErrors = { main: new Map(), ocd: new Map() };
+const ocdEditor = new OcdEditor($('ocd-params'), {
+  onChange: (set, errors) => {
+    parseErrors.ocd = errors;
+    edited({ ...editor.setup, ocd: { set } }, new Map([...parseErrors.main, ...errors]));
+  },
+});
+
 const editor = new Editor($('params'), {
-  onChange: (setup, parseErrors) => edited(setup, parseErrors),
+  onChange: (setup, errors) => {
+    parseErrors.main = errors;
+    edited({ ...setup, ocd: { set: ocdEditor.set ?? {} } }, new Map([...errors, ...parseErrors.ocd]));
+  },
   onProcedure: (procedure) => {
     const fresh = JSON.parse(W.defaultSetup(app.setup.model, procedure));
     const setup = { ...editor.setup, maneuver: fresh.maneuver };
@@ -154,7 +167,7 @@ const editor = new Editor($('params'), {
 
 function edited(setup, parseErrors) {
   const errors = new Map();
-  for (const [path, msg] of parseErrors) errors.set(path.split('.').slice(0, 2).join('.'), msg);
+  for (const [path, msg] of parseErrors) errors.set(path.startsWith('vehicle_dynamics') || path.startsWith('drivetrain.') || path.startsWith('steering_actuator.') ? path : path.split('.').slice(0, 2).join('.'), msg);
   let ok = errors.size === 0;
   // The core checks the values that did parse (unparsable fields keep their last value).
   const check = JSON.parse(W.checkSetup(JSON.stringify(setup)));
@@ -165,6 +178,8 @@ function edited(setup, parseErrors) {
   }
   $('run-count').textContent = ok ? `${check.runs} runs` : '';
   editor.showErrors(errors);
+  ocdEditor.showErrors(errors);
+  stepWarning(setup);
   $('run').disabled = !ok || app.running;
   $('run').title = ok ? '' : 'Fix the marked fields first.';
   if (ok) {
@@ -173,6 +188,15 @@ function edited(setup, parseErrors) {
     updateHash();
   }
   app.valid = ok;
+}
+
+/** The double-track model needs dt <= 2 ms above 40 m/s or at high vertical load. */
+function stepWarning(setup) {
+  const coarse = setup.model !== 'validation' && setup.maneuver.dt_s > 0.002 + 1e-12;
+  const w = coarse && (setup.grid.v.max > 40 || setup.grid.gz.max > 12)
+    ? `Warning: dt = ${setup.maneuver.dt_s} s is too coarse for the double-track model above 40 m/s or g̃ = 12 m/s² (use ≤ 0.002 s).`
+    : '';
+  $('run-warning').textContent = w;
 }
 
 function updateHash() {
@@ -191,8 +215,19 @@ function loadModel(model, procedure = 'gggv') {
 
 function applySetup(setup) {
   app.defaults = JSON.parse(W.defaultSetup(setup.model, setup.maneuver.procedure));
+  if (![...$('model').options].some((o) => o.value === setup.model)) $('model').append(new Option(setup.model, setup.model));
   $('model').value = setup.model;
+  parseErrors.main = new Map();
+  parseErrors.ocd = new Map();
   editor.render(setup, app.defaults);
+  const ocd = setup.model !== 'validation';
+  $('ocd-params').hidden = !ocd;
+  if (ocd) {
+    const json = JSON.stringify(setup);
+    ocdEditor.render(JSON.parse(W.ocdParameters(json, true)), JSON.parse(W.ocdParameters(json, false)), setup.ocd?.set ?? {});
+  } else {
+    ocdEditor.set = {};
+  }
   edited(setup, new Map());
 }
 
@@ -429,7 +464,14 @@ function showSingle(m) {
 
 async function main() {
   await init();
-  for (const name of W.modelNames()) $('model').append(new Option(name === 'validation' ? 'validation model (analytic circle)' : name, name));
+  const titles = {
+    validation: 'validation model (analytic circle)',
+    'ocd-mf52': 'double-track race car, MF 5.2 tires',
+    'ocd-mf-simple': 'double-track race car, simple Magic Formula',
+    'ocd-mf-simple-extended': 'double-track race car, extended simple MF',
+    'ocd-linear': 'double-track race car, linear tires (diverges)',
+  };
+  for (const name of W.modelNames()) $('model').append(new Option(titles[name] ?? name, name));
   $('model').addEventListener('change', () => applySetup(loadModel($('model').value)));
   $('run').addEventListener('click', run);
   $('cancel').addEventListener('click', cancel);

@@ -94,6 +94,29 @@ impl PreparedModel {
     }
 }
 
+impl PreparedModel {
+    /// Steps a fresh copy `steps` times from straight driving at the target's speed with no
+    /// inputs: a plain cost measurement for `gggv bench`, independent of the manoeuvre.
+    pub fn step_plainly(&self, target: &Target, dt_s: f64, steps: usize) {
+        fn go<M: VehicleModel + Clone>(proto: &M, v: f64, dt: f64, steps: usize) {
+            let mut m = proto.clone();
+            let (rf, rr) = m.rolling_radii_m();
+            m.reset(&crate::model::InitialState {
+                v_x_mps: v,
+                wheel_speed_radps: [v / rf, v / rf, v / rr, v / rr],
+            });
+            for _ in 0..steps {
+                m.step(dt);
+            }
+            std::hint::black_box(m.outputs());
+        }
+        match self {
+            PreparedModel::Validation(m) => go(m, target.v_mps, dt_s, steps),
+            PreparedModel::Ocd(m) => go(m, target.v_mps, dt_s, steps),
+        }
+    }
+}
+
 /// Runs a single target of `setup` and records its time series.
 pub fn run_single(setup: &Setup, target: &Target) -> Result<(RunResult, TimeSeries)> {
     setup.validate()?;

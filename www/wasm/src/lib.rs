@@ -50,6 +50,18 @@ pub fn default_setup(model: &str, procedure: &str) -> Result<String, JsError> {
     Ok(serde_json::to_string(&Setup::defaults(kind, procedure)).expect("serialises"))
 }
 
+/// The OCD parameters of a setup (JSON) as a flat JSON map by OCD key, with its overrides
+/// applied (`resolved`) or without them (the base set, for "default" hints).
+#[wasm_bindgen(js_name = ocdParameters)]
+pub fn ocd_parameters(setup_json: &str, resolved: bool) -> Result<String, JsError> {
+    let mut setup = parse_setup(setup_json).map_err(js_error)?;
+    if !resolved && setup.model != gggv::setup::OCD_FILE {
+        setup.ocd.set.clear();
+    }
+    let params = setup.ocd_params().map_err(js_error)?;
+    Ok(serde_json::Value::Object(params.to_json_map()).to_string())
+}
+
 /// Every model name the page can choose.
 #[wasm_bindgen(js_name = modelNames)]
 pub fn model_names() -> Vec<String> {

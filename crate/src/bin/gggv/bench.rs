@@ -10,8 +10,10 @@ use serde_json::json;
 use crate::cpu;
 
 /// Wall-clock µs per simulated step of a full QSS run (v = 40, g̃ = 9.81, a_x = 0), best of
-/// several repetitions so a busy machine disturbs it less.
-fn us_per_step(setup: &Setup) -> Result<f64, String> {
+/// several repetitions so a busy machine disturbs it less; also the run's step count. A model
+/// whose run ends within a few steps (ocd-linear diverges) is timed over 5000 plain steps
+/// from the same start instead.
+fn us_per_step(setup: &Setup) -> Result<(f64, u64), String> {
     let model = PreparedModel::new(setup).map_err(|e| e.to_string())?;
     let target = Target {
         gz_mps2: 9.81,
@@ -19,13 +21,23 @@ fn us_per_step(setup: &Setup) -> Result<f64, String> {
         ax_mps2: 0.0,
     };
     let mut best = f64::INFINITY;
+    let mut steps = 0;
     for _ in 0..5 {
         let t = Instant::now();
         let r = model.run(setup, &target, None, None);
         let us = t.elapsed().as_secs_f64() * 1e6 / r.steps.max(1) as f64;
         best = best.min(us);
+        steps = r.steps;
     }
-    Ok(best)
+    if steps < 1000 {
+        best = f64::INFINITY;
+        for _ in 0..5 {
+            let t = Instant::now();
+            model.step_plainly(&target, setup.maneuver.dt_s, 5000);
+            best = best.min(t.elapsed().as_secs_f64() * 1e6 / 5000.0);
+        }
+    }
+    Ok((best, steps))
 }
 
 /// CPU seconds (user + system, all threads) of the default validation sweep.
@@ -40,12 +52,28 @@ fn sweep_cpu_s(threads: Option<usize>) -> Result<f64, String> {
     Ok(cpu::process_seconds() - c0)
 }
 
+/// CPU seconds and model steps of the MF52 sweep: v 30:50:2, g̃ 9.81, a_x -25:15:11
+/// (24 runs with the inserted 0), dt = 4 ms, on all threads.
+fn mf52_sweep() -> Result<(f64, u64), String> {
+    let mut setup = Setup::from_text("{}", "defaults", Some("ocd-mf52"), None).map_err(|e| e.to_string())?;
+    setup.grid.v = gggv::setup::Range::new(30.0, 50.0, 2);
+    setup.grid.gz = gggv::setup::Range::single(9.81);
+    setup.grid.ax = gggv::setup::Range::new(-25.0, 15.0, 11);
+    setup.maneuver.dt_s = 0.004;
+    let c0 = cpu::process_seconds();
+    let r = sweep::run(&setup, &Hooks::default()).map_err(|e| e.to_string())?;
+    Ok((cpu::process_seconds() - c0, r.runs.iter().map(|x| x.steps).sum()))
+}
+
 pub fn run(as_json: bool) -> Result<(), String> {
     let mut per_step = serde_json::Map::new();
+    let mut steps_per_run = Vec::new();
     for name in ModelKind::NAMES {
         let setup =
             Setup::from_text("{}", "defaults", Some(name), None).map_err(|e| e.to_string())?;
-        per_step.insert(name.to_string(), json!(us_per_step(&setup)?));
+        let (us, steps) = us_per_step(&setup)?;
+        per_step.insert(name.to_string(), json!(us));
+        steps_per_run.push((name, us, steps, setup.maneuver.dt_s));
     }
     let all = std::thread::available_parallelism().map_or(1, |n| n.get());
     let t1 = sweep_cpu_s(Some(1))?;
@@ -56,14 +84,16 @@ pub fn run(as_json: bool) -> Result<(), String> {
             "validation_sweep_cpu_s": { "threads_1": t1, "threads_all": tall },
         });
         println!("{out}");
-    } else {
-        for (name, us) in &per_step {
-            println!(
-                "{name}: {:.4} µs per step (full QSS run, v = 40 m/s, a_x = 0)",
-                us.as_f64().unwrap_or(f64::NAN)
-            );
-        }
-        println!("default validation sweep (306 runs): {t1:.3} CPU-s on 1 thread, {tall:.3} CPU-s on {all} threads");
+        return Ok(());
     }
+    for (name, us, steps, dt) in &steps_per_run {
+        println!("{name}: {us:.4} µs per step; its QSS run at v = 40 m/s, g̃ = 9.81, a_x = 0 takes {steps} steps of {dt} s");
+    }
+    println!("default validation sweep (306 runs): {t1:.3} CPU-s on 1 thread, {tall:.3} CPU-s on {all} threads");
+    let (cpu_s, steps) = mf52_sweep()?;
+    println!(
+        "MF52 sweep v 30:50:2, g̃ 9.81, a_x -25:15:11, dt 4 ms (24 runs): {cpu_s:.3} CPU-s, {steps} model steps ({:.0} per run)",
+        steps as f64 / 24.0
+    );
     Ok(())
 }
