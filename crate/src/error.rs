@@ -28,6 +28,14 @@ pub enum Error {
     /// The sweep was cancelled by the caller.
     #[error("the sweep was cancelled")]
     Cancelled,
+    /// A file or folder could not be written.
+    #[error("cannot write {path}: {message}")]
+    Write {
+        /// The file or folder.
+        path: String,
+        /// What the system said.
+        message: String,
+    },
 }
 
 impl Error {
@@ -41,6 +49,16 @@ impl Error {
             name: name.into(),
             value: value.to_string(),
             allowed: allowed.into(),
+        }
+    }
+}
+
+impl Error {
+    /// Shorthand for [`Error::Write`].
+    pub fn write(path: impl AsRef<std::path::Path>, error: impl Display) -> Self {
+        Error::Write {
+            path: path.as_ref().display().to_string(),
+            message: error.to_string(),
         }
     }
 }

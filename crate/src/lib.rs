@@ -7,7 +7,8 @@
 //!    integrated by [`integrate`]'s Dormand–Prince step;
 //! 3. [`maneuver`]: one QSS ramp-steer run per (g̃, v, a_x);
 //! 4. [`sweep`]: the grid, run in parallel, results in grid order;
-//! 5. [`export`]: the result cube as CSV / JSON.
+//! 5. [`export`]: the result cube as CSV / JSON, and in the formats planners read (TUMRT
+//!    polar NPY, TUMFTM ggv CSV, MLTS CSV, the reference layout).
 //!
 //! ```
 //! use gggv::setup::{Range, Setup};
