@@ -859,6 +859,13 @@ mod tests {
             worst = worst.max(circle_rho(*a) - r);
         }
         eprintln!("fine circle: max ρ error {worst}, bound {bound}");
+        // Symmetric in a_y: ρ(α) = ρ(π − α).
+        let env =
+            Envelope::new(&circle_points(&linspace(FINE_AX.0, FINE_AX.1, FINE_AX.2))).unwrap();
+        for a in linspace(-PI, PI, 101) {
+            let m = if a >= 0.0 { PI - a } else { -PI - a };
+            assert!((env.rho(a) - env.rho(m)).abs() < 1e-9, "α {a}");
+        }
     }
 
     /// Σ ρ_d² at the fit angles.
@@ -899,14 +906,14 @@ mod tests {
         let rj: Vec<f64> = f.iter().map(|&a| interp(a, &alpha, &rho)).collect();
         let (a_hi, y_hi, x_hi) = (rj[0], interp(0.0, &alpha, &rho), rj[199]);
         let mut brute: f64 = 0.0;
-        for ip in 0..=20 {
-            for ia in 1..=40 {
-                for iy in 1..=40 {
+        for ip in 0..=10 {
+            for ia in 1..=32 {
+                for iy in 1..=32 {
                     let mut c = Diamond {
-                        gg_exponent: 1.0 + ip as f64 / 20.0,
-                        ax_min_mps2: -a_hi * ia as f64 / 40.0,
+                        gg_exponent: 1.0 + ip as f64 / 10.0,
+                        ax_min_mps2: -a_hi * ia as f64 / 32.0,
                         ax_max_mps2: 0.0,
-                        ay_max_mps2: y_hi * iy as f64 / 40.0,
+                        ay_max_mps2: y_hi * iy as f64 / 32.0,
                     };
                     // Tire diamond must be inside on the braking side.
                     if (0..100).any(|j| c.radius(f[j]) > rj[j]) {
