@@ -2,8 +2,9 @@
 //!
 //! The validation model has the analytic envelope a_y,max = √(20² − (a_x + 2)²), a circle of
 //! radius R = 20 m/s² about a_x = −2, for every v and g̃, so every exported number has a
-//! known answer. The grid's a_x are the half-integers −22.5 … 18.5 (step h = 1 m/s²) plus the
-//! inserted 0; the circle's ends −22 and 18 fall between grid values, so the feasible runs
+//! known answer. The grid: v = 30, 40, 50, 60 m/s (four speeds, the fewest the MLTS reader's
+//! B-splines accept), g̃ = 9.81 and 12 m/s², and a_x the half-integers −22.5 … 18.5 (step
+//! h = 1 m/s²) plus the inserted 0; the circle's ends −22 and 18 fall between grid values, so the feasible runs
 //! are a_x = −21.5 … 17.5 (and 0).
 //!
 //! # How close ρ(α) can be to the circle
@@ -41,7 +42,7 @@ const H: f64 = 1.0;
 
 fn setup() -> Setup {
     let mut s = Setup::default();
-    s.grid.v = Range::new(30.0, 50.0, 2);
+    s.grid.v = Range::new(30.0, 60.0, 4);
     s.grid.gz = Range::new(9.81, 12.0, 2);
     s.grid.ax = Range::new(-22.5, 18.5, 42);
     s
@@ -222,18 +223,17 @@ fn exports_are_deterministic_and_formats_are_built_once() {
         },
     )
     .unwrap();
-    let mlts_one = export::export_files(&one, &[Format::Mlts]).unwrap();
-    let mlts_all = files(&[Format::Mlts]);
-    let first_speed: Vec<&str> = std::str::from_utf8(&mlts_all[0].1)
-        .unwrap()
+    let one = export::export_files(&one, &[Format::Reference]).unwrap();
+    let all = files(&[Format::Reference]);
+    let csv = |f: &[(String, Vec<u8>)]| {
+        String::from_utf8(file(f, "reference/gggv_results.csv").to_vec()).unwrap()
+    };
+    let (csv_one, csv_all) = (csv(&one), csv(&all));
+    let slice: Vec<&str> = csv_all
         .lines()
-        .filter(|l| l.starts_with("30,") || l.starts_with("V,"))
+        .filter(|l| l.starts_with("9.81,30,") || l.starts_with("gt_mps2,"))
         .collect();
-    let from_one: Vec<&str> = std::str::from_utf8(&mlts_one[0].1)
-        .unwrap()
-        .lines()
-        .collect();
-    assert_eq!(first_speed, from_one);
+    assert_eq!(slice, csv_one.lines().collect::<Vec<_>>());
     let twice = files(&[Format::Mlts, Format::Mlts, Format::GgvCsv]);
     assert_eq!(
         twice.iter().map(|f| f.0.as_str()).collect::<Vec<_>>(),
@@ -397,9 +397,9 @@ fn ggv_csv_reads_like_loadtxt_with_the_circle_limits() {
     assert_eq!(lines.next(), Some("# v_mps,ax_max_mps2,ay_max_mps2"));
     assert!(lines.next().unwrap().contains("gt_mps2 = 9.81"), "{ggv}");
     let rows = loadtxt(ggv, 3);
-    assert_eq!(rows.len(), 2);
+    assert_eq!(rows.len(), 4);
     let eps = sweep_error(|r| r.ay_corr_mps2);
-    for (row, v) in rows.iter().zip([30.0, 50.0]) {
+    for (row, v) in rows.iter().zip([30.0, 40.0, 50.0, 60.0]) {
         assert_eq!(row[0], v);
         assert!(row[1..].iter().all(|&a| (0.0..=50.0).contains(&a)));
         // Braking limit |−22|, to grid accuracy: the most negative feasible a_x is −21.5.
@@ -417,7 +417,7 @@ fn ggv_csv_reads_like_loadtxt_with_the_circle_limits() {
         Some("# v_mps,ax_max_machines_mps2")
     );
     let rows = loadtxt(machines, 2);
-    assert_eq!(rows.len(), 2);
+    assert_eq!(rows.len(), 4);
     for row in &rows {
         assert!(row[0] >= 0.0 && (0.0..=20.0).contains(&row[1]));
         assert_eq!(row[1], 17.5);
@@ -437,7 +437,7 @@ fn mlts_csv_has_ordered_envelopes_per_speed() {
             [v[0], v[1], v[2]]
         })
         .collect();
-    for v in [30.0, 50.0] {
+    for v in [30.0, 40.0, 50.0, 60.0] {
         let pts: Vec<&[f64; 3]> = rows.iter().filter(|r| r[0] == v).collect();
         // 41 feasible runs and the two a_y = 0 ends.
         assert_eq!(pts.len(), 43);
@@ -450,7 +450,7 @@ fn mlts_csv_has_ordered_envelopes_per_speed() {
             assert!((r[2] - analytic_ay(r[1]).unwrap()).abs() < 1e-3, "{r:?}");
         }
     }
-    assert_eq!(rows.len(), 86);
+    assert_eq!(rows.len(), 4 * 43);
 }
 
 #[test]
@@ -510,10 +510,11 @@ fn reference_output_matches_the_runs() {
     );
 }
 
-/// A copy of the sweep with a different grid, the runs' targets following it.
+/// A copy of the sweep with a different grid of the same size, the runs' targets following it.
 fn regrid(f: impl FnOnce(&mut SweepResult)) -> SweepResult {
     let mut r = result().clone();
     f(&mut r);
+    assert_eq!(r.grid.len(), r.runs.len());
     for i in 0..r.runs.len() {
         r.runs[i].target = r.grid.target(i);
     }
@@ -581,7 +582,10 @@ fn grids_that_cannot_make_a_polar_set_are_refused() {
     assert!(e.contains("braking"), "{e}");
 
     // Lists that do not increase, or start at 0.
-    let e = refusal(&regrid(|r| r.grid.v = vec![50.0, 30.0]), Format::Tumrt);
+    let e = refusal(
+        &regrid(|r| r.grid.v = vec![60.0, 50.0, 40.0, 30.0]),
+        Format::Tumrt,
+    );
     assert!(
         e.contains("grid.v") && e.contains("strictly increasing"),
         "{e}"

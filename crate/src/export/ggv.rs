@@ -81,10 +81,10 @@ pub struct Ggv {
 }
 
 impl Ggv {
-    /// The comment line naming the slice.
+    /// The comment line naming the slice (ASCII only: the reader may decode it as latin-1).
     fn slice_comment(&self) -> String {
         format!(
-            "# gggv: g-g slice at gt_mps2 = {} (the grid's g̃ nearest to 9.81); \
+            "# gggv: g-g slice at gt_mps2 = {} (the grid's gt nearest to 9.81); \
              net QSS limits with the drag at each v already in them",
             num(self.gz_mps2)
         )

@@ -2,7 +2,9 @@
 //! one row per envelope point, speeds in increasing order, and within each speed the points
 //! ordered by atan2(a_x, a_y) — from braking (−π/2) through pure cornering (0) to
 //! accelerating (+π/2). The reader uses |a_y| and needs at least three points per speed; it
-//! applies its friction scale factors itself.
+//! applies its friction scale factors itself. It also fits cubic B-splines over V (casadi's
+//! `bspline` interpolant, for the envelope radius and its centre), which need at least
+//! [`MIN_SPEEDS`] speeds: fewer are refused here.
 //!
 //! Like [`ggv`](super::ggv), the file holds **one** g̃ slice: the grid's g̃ nearest to
 //! 9.81 m/s² (a flat road), which [`Mlts::gz_mps2`] reports. The file has no comment line,
@@ -13,7 +15,9 @@
 //! the feasible a_x range, as in the [`tumrt`](super::tumrt) set: (a_x,min, 0) when
 //! a_x,min < 0 and (a_x,max, 0) when a_x,max > 0 (not repeated where the end run itself has
 //! a_y = 0). They tell the reader that the QSS result ends there, so that it does not
-//! extrapolate past the last feasible a_x.
+//! extrapolate past the last feasible a_x; the reader also takes the centre of its polar
+//! envelope as the midpoint of the first and last point's a_x, i.e. of the feasible a_x
+//! range (−2 m/s² for the validation model's circle, exactly its centre).
 
 use std::fmt::Write as _;
 
@@ -27,6 +31,8 @@ pub const FILE: &str = "mlts.csv";
 pub const HEADER: &str = "V,ax,ay";
 /// Fewest points per speed the reader accepts.
 pub const MIN_POINTS: usize = 3;
+/// Fewest speeds the reader's cubic B-splines over V accept.
+pub const MIN_SPEEDS: usize = 4;
 
 /// One row of the file.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,11 +67,22 @@ impl Mlts {
     }
 }
 
-/// The MLTS content of `result`'s flat-road slice. Refuses a speed with fewer than
-/// [`MIN_POINTS`] envelope points.
+/// The MLTS content of `result`'s flat-road slice. Refuses grids with fewer than
+/// [`MIN_SPEEDS`] speeds and a speed with fewer than [`MIN_POINTS`] envelope points.
 pub fn mlts(result: &SweepResult) -> Result<Mlts> {
     slices::check(result)?;
     let g = &result.grid;
+    if g.v.len() < MIN_SPEEDS {
+        let v: Vec<String> = g.v.iter().map(|x| x.to_string()).collect();
+        return Err(Error::invalid(
+            "grid.v",
+            format!("[{}]", v.join(", ")),
+            format!(
+                "the mlts export needs at least {MIN_SPEEDS} speeds: the reader \
+                 (mlts-point-mass) fits cubic B-splines over V"
+            ),
+        ));
+    }
     let i_g = slices::flat_road_index(&g.gz);
     let gz = g.gz[i_g];
     let mut points = Vec::new();
