@@ -9,7 +9,7 @@
 //!     the vehicle frame, with the "diamond" fit;
 //!   - [`ggv`]: TUMFTM's 2-D `ggv.csv` and `ax_max_machines.csv`;
 //!   - [`mlts`]: the point-mass CSV of `mlts-point-mass`;
-//!   - [`reference`]: the layout of the paper's reference implementation.
+//!   - [`reference`](mod@reference): the layout of the paper's reference implementation.
 //!
 //! Every writer builds its bytes in memory first, so a refused grid writes nothing, and the
 //! same sweep always gives the same bytes.
@@ -42,7 +42,7 @@ pub enum Format {
     /// `mlts`: `mlts.csv` ([`mlts`]).
     Mlts,
     /// `reference`: `reference/gg_array.npy`, `v_list.npy`, `g_list.npy` and
-    /// `gggv_results.csv` ([`reference`]).
+    /// `gggv_results.csv` ([`reference`](mod@reference)).
     Reference,
 }
 

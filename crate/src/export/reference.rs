@@ -38,7 +38,7 @@ use crate::sweep::SweepResult;
 
 /// The folder, relative to the export folder.
 pub const DIR: &str = "reference";
-/// The files of [`DIR`], in the order [`files`] returns them.
+/// The files of [`DIR`], in the order they are written.
 pub const FILES: [&str; 4] = [
     "gg_array.npy",
     "v_list.npy",

@@ -9,7 +9,7 @@
 //! |---|---|---|
 //! | `v_list.npy` | (N_V,) | the grid's speeds [m/s] |
 //! | `g_list.npy` | (N_g,) | the grid's g̃ [m/s²] |
-//! | `alpha_list.npy` | (N_α,) | α = atan2(a_x, a_y) [rad], `linspace(−π, π, 250)` |
+//! | `alpha_list.npy` | (N_α,) | α = atan2(a_x, a_y) \[rad\], `linspace(−π, π, 250)` |
 //! | `rho.npy` | (N_V, N_g, N_α) | boundary radius ρ(α) = hypot(a_x, a_y) [m/s²] |
 //! | `gg_exponent.npy` | (N_V, N_g) | diamond exponent p ∈ [1, 2] |
 //! | `ax_min.npy` | (N_V, N_g) | diamond braking limit a_x,min < 0 [m/s²] |
@@ -33,8 +33,9 @@
 //! feasible a_x range** (the QSS result says nothing beyond the last feasible a_x, so the
 //! boundary there is the vertical edge down to the a_x axis), and mirrored to −a_y.
 //! ρ(α) is the distance from the origin to this polygon along the ray at α
-//! (the ray's point is (a_x, a_y) = ρ·(sin α, cos α)). It is computed exactly for the polygon
-//! (not by interpolating ρ between the points' angles, which would cut the chords inwards).
+//! (the ray's point is (a_x, a_y) = ρ·(sin α, cos α)). It is computed exactly for the polygon,
+//! not by interpolating ρ linearly between the points' angles: along a straight edge ρ is
+//! convex in α, so that would bulge outwards past the edges and over-state the grip.
 //!
 //! When the origin is strictly inside and the upper boundary a_y(a_x) is concave (as a
 //! friction-limited envelope is), the polygon is star-shaped about the origin and every ray
@@ -75,7 +76,7 @@ use crate::sweep::SweepResult;
 pub const VELOCITY_DIR: &str = "tumrt/velocity_frame";
 /// Folder of the vehicle-frame set, relative to the export folder.
 pub const VEHICLE_DIR: &str = "tumrt/vehicle_frame";
-/// The files of each folder, in the order [`files`] returns them.
+/// The files of each folder, in the order they are written.
 pub const FILES: [&str; 8] = [
     "v_list.npy",
     "g_list.npy",
@@ -92,12 +93,12 @@ pub const N_ALPHA: usize = 250;
 /// published fit.
 pub const N_FIT: usize = 200;
 
-/// The polar angles α of `alpha_list.npy` [rad]: `numpy.linspace(−π, π, 250)`, bit for bit.
+/// The polar angles α of `alpha_list.npy` \[rad\]: `numpy.linspace(−π, π, 250)`, bit for bit.
 pub fn alpha_list() -> Vec<f64> {
     linspace(-PI, PI, N_ALPHA)
 }
 
-/// The angles of the diamond fit [rad]: `numpy.linspace(−π/2, π/2, 200)`.
+/// The angles of the diamond fit \[rad\]: `numpy.linspace(−π/2, π/2, 200)`.
 pub fn fit_angles() -> Vec<f64> {
     linspace(-FRAC_PI_2, FRAC_PI_2, N_FIT)
 }
@@ -175,7 +176,7 @@ impl Envelope {
         self.ay0
     }
 
-    /// ρ(α) [m/s²]: the distance from the origin to the polygon along α [rad] (first
+    /// ρ(α) [m/s²]: the distance from the origin to the polygon along α \[rad\] (first
     /// crossing). Symmetric in a_y: ρ(α) = ρ(π − α).
     pub fn rho(&self, alpha: f64) -> f64 {
         // The mirror image in −a_y maps α to π − α (or −π − α): work in a_y >= 0.
@@ -575,7 +576,7 @@ pub struct PolarSet {
     pub v_list: Vec<f64>,
     /// g̃ [m/s²], strictly increasing, > 0.
     pub g_list: Vec<f64>,
-    /// α [rad], [`alpha_list`].
+    /// α \[rad\], [`alpha_list`].
     pub alpha_list: Vec<f64>,
     /// ρ [m/s²], shape (N_V, N_g, N_α), C order: index (i_v·N_g + i_g)·N_α + i_α.
     pub rho: Vec<f64>,
