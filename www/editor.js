@@ -112,7 +112,13 @@ export class Editor {
     const id = `f-${path}`;
     row.append(el('label', { for: isRange(value) ? `${id}.min` : id }, label, unit ? el('span', { class: 'unit' }, ` [${unit}]`) : null));
     const inputs = el('div', { class: 'inputs' });
-    if (path === 'maneuver.procedure') {
+    if (path === 'maneuver.settle_signal') {
+      const sel = el('select', { id });
+      for (const [v, t] of [['speed', 'the speed (Δv/Δt)'], ['model-ax', 'the model\u2019s a_x output']]) sel.append(el('option', { value: v }, t));
+      sel.value = value;
+      sel.addEventListener('change', () => this.set(path, sel.value));
+      inputs.append(sel);
+    } else if (path === 'maneuver.procedure') {
       const sel = el('select', { id });
       for (const p of ['gggv', 'reference']) sel.append(el('option', { value: p }, p === 'gggv' ? 'gggv (accurate, fast)' : 'reference (paper\u2019s constants)'));
       sel.value = value;

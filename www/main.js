@@ -102,7 +102,7 @@ function startWorker() {
 
 function onWorkerMessage(e) {
   const m = e.data;
-  if (m.id !== undefined && m.id !== app.sweepId && m.type !== 'single' && m.type !== 'bench') return; // a cancelled sweep
+  if (m.id !== undefined && m.id !== app.sweepId && !['single', 'bench', 'export'].includes(m.type)) return; // a cancelled sweep
   switch (m.type) {
     case 'started':
       app.grid = m.grid;
@@ -130,6 +130,9 @@ function onWorkerMessage(e) {
       break;
     case 'bench':
       app.benchResolve?.(m.usPerStep);
+      break;
+    case 'export':
+      showExport(m);
       break;
     case 'error':
       app.running = false;
@@ -423,6 +426,31 @@ function wireCharts() {
   wireDownloads($('card-run'), $('chart-run'), 'gggv-run', () => W.svgTimeSeries(app.single.flat, app.single.phase, 900, 900));
 }
 
+// ---------------------------------------------------------------- planner exports
+
+function showExport(m) {
+  const list = $('export-files');
+  list.querySelectorAll(`[data-format="${m.format}"]`).forEach((e) => e.remove());
+  if (m.error) {
+    const li = document.createElement('li');
+    li.dataset.format = m.format;
+    li.className = 'error';
+    li.textContent = `${m.format}: ${m.error}`;
+    list.append(li);
+    return;
+  }
+  for (const f of m.files) {
+    const li = document.createElement('li');
+    li.dataset.format = m.format;
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(new Blob([f.bytes], { type: f.path.endsWith('.csv') ? 'text/csv' : 'application/octet-stream' }));
+    a.download = f.path.replaceAll('/', '_');
+    a.textContent = f.path;
+    li.append(a);
+    list.append(li);
+  }
+}
+
 // ---------------------------------------------------------------- single-run inspector
 
 function inspect(index) {
@@ -485,6 +513,9 @@ async function main() {
     }
   });
   wireCharts();
+  for (const b of document.querySelectorAll('#exports button[data-format]')) {
+    b.addEventListener('click', () => app.worker.postMessage({ type: 'export', id: app.sweepId, format: b.dataset.format }));
+  }
 
   let setup = loadModel('validation');
   if (location.hash.length > 1) {

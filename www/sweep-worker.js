@@ -7,6 +7,7 @@
 //               {type: 'batch', id, start, records}   {type: 'done', id, csv, json, computeMs}
 //               {type: 'cancelled', id, done}   {type: 'single', id, index, flat, phase, result}
 //               {type: 'bench', id, usPerStep: {model: µs}}   {type: 'error', id, message}
+//               {type: 'export', id, format, files: [{path, bytes}]}
 
 let wasm = null;
 let job = null; // the last finished (or running) SweepJob, kept for single runs
@@ -33,6 +34,8 @@ async function handle(msg) {
       return single(msg);
     case 'bench':
       return bench(msg);
+    case 'export':
+      return exportFiles(msg);
     default:
       throw new Error(`unknown message ${msg.type}`);
   }
@@ -110,4 +113,14 @@ async function bench({ id, setups }) {
     usPerStep[name] = best;
   }
   self.postMessage({ type: 'bench', id, usPerStep });
+}
+
+async function exportFiles({ id, format }) {
+  if (!job || !job.isDone()) throw new Error('run a sweep to the end first');
+  try {
+    const files = job.exportFiles(format);
+    self.postMessage({ type: 'export', id, format, files });
+  } catch (e) {
+    self.postMessage({ type: 'export', id, format, error: String(e?.message ?? e) });
+  }
 }

@@ -130,6 +130,36 @@ test('the default sweep runs with threads and its CSV is byte-identical to the C
   }
 });
 
+test('planner exports from the page are the CLI\'s bytes', async () => {
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    await page.click('#exports summary');
+    await page.click('#exports button[data-format="ggv-csv"]');
+    await page.click('#exports button[data-format="tumrt"]');
+    await page.waitForFunction(() => document.querySelectorAll('#export-files a').length >= 18);
+    const files = await page.evaluate(async () => {
+      const out = {};
+      for (const a of document.querySelectorAll('#export-files a')) {
+        out[a.textContent] = [...new Uint8Array(await (await fetch(a.href)).arrayBuffer())];
+      }
+      return out;
+    });
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'gggv-exp-'));
+    execFileSync(gggv, ['sweep', '--model', 'validation', '--export', 'ggv-csv,tumrt', '--out', dir], { stdio: 'ignore' });
+    for (const name of ['ggv.csv', 'ax_max_machines.csv', 'tumrt/velocity_frame/rho.npy', 'tumrt/vehicle_frame/gg_exponent.npy']) {
+      assert.deepEqual(files[name], [...fs.readFileSync(path.join(dir, name))], name);
+    }
+    // MLTS needs at least 4 speeds; the default grid has 3: the page says so.
+    await page.click('#exports button[data-format="mlts"]');
+    await page.waitForSelector('#export-files li.error');
+    assert.match(await page.textContent('#export-files li.error'), /mlts: .*4 speeds/);
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
 test('the single-threaded fallback gives the same bytes', async () => {
   const b = await browser();
   try {

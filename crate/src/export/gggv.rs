@@ -107,3 +107,21 @@ pub fn to_json(result: &SweepResult) -> String {
     };
     serde_json::to_string_pretty(&out).expect("a sweep result serialises")
 }
+
+/// Reads back the result of a `gggv.json` (checking its format tag and version).
+pub fn from_json(text: &str) -> Result<SweepResult, String> {
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| format!("invalid JSON: {e}"))?;
+    if value.get("format").and_then(|f| f.as_str()) != Some(JSON_FORMAT) {
+        return Err(format!(
+            "not a gggv result (expected \"format\": \"{JSON_FORMAT}\")"
+        ));
+    }
+    let version = value.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
+    if version != u64::from(JSON_VERSION) {
+        return Err(format!(
+            "gggv.json version {version} is not supported (this gggv reads version {JSON_VERSION})"
+        ));
+    }
+    serde_path_to_error::deserialize(value).map_err(|e| format!("{}: {}", e.path(), e.inner()))
+}

@@ -176,6 +176,33 @@ impl SweepJob {
         Ok(export::to_json(&self.result()?))
     }
 
+    /// Planner exports of the finished sweep: `formats` is comma-separated (tumrt, ggv-csv,
+    /// mlts, reference); returns `[{path, bytes}]` with the same relative paths and bytes as
+    /// `gggv sweep --export`.
+    #[wasm_bindgen(js_name = exportFiles)]
+    pub fn export_files(&self, formats: &str) -> Result<js_sys::Array, JsError> {
+        let formats: Vec<export::Format> = formats
+            .split(',')
+            .map(|f| f.trim().parse::<export::Format>())
+            .collect::<Result<_, _>>()
+            .map_err(js_error)?;
+        let files = export::export_files(&self.result()?, &formats).map_err(js_error)?;
+        let out = js_sys::Array::new();
+        for (path, bytes) in files {
+            let o = js_sys::Object::new();
+            js_sys::Reflect::set(&o, &"path".into(), &path.into())
+                .map_err(|_| JsError::new("cannot build the file list"))?;
+            js_sys::Reflect::set(
+                &o,
+                &"bytes".into(),
+                &js_sys::Uint8Array::from(bytes.as_slice()).into(),
+            )
+            .map_err(|_| JsError::new("cannot build the file list"))?;
+            out.push(&o);
+        }
+        Ok(out)
+    }
+
     /// The grid's axis values as JSON `{gz: [...], v: [...], ax: [...]}`.
     #[wasm_bindgen(js_name = gridJson)]
     pub fn grid_json(&self) -> String {

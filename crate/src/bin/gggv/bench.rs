@@ -55,14 +55,18 @@ fn sweep_cpu_s(threads: Option<usize>) -> Result<f64, String> {
 /// CPU seconds and model steps of the MF52 sweep: v 30:50:2, g̃ 9.81, a_x -25:15:11
 /// (24 runs with the inserted 0), dt = 4 ms, on all threads.
 fn mf52_sweep() -> Result<(f64, u64), String> {
-    let mut setup = Setup::from_text("{}", "defaults", Some("ocd-mf52"), None).map_err(|e| e.to_string())?;
+    let mut setup =
+        Setup::from_text("{}", "defaults", Some("ocd-mf52"), None).map_err(|e| e.to_string())?;
     setup.grid.v = gggv::setup::Range::new(30.0, 50.0, 2);
     setup.grid.gz = gggv::setup::Range::single(9.81);
     setup.grid.ax = gggv::setup::Range::new(-25.0, 15.0, 11);
     setup.maneuver.dt_s = 0.004;
     let c0 = cpu::process_seconds();
     let r = sweep::run(&setup, &Hooks::default()).map_err(|e| e.to_string())?;
-    Ok((cpu::process_seconds() - c0, r.runs.iter().map(|x| x.steps).sum()))
+    Ok((
+        cpu::process_seconds() - c0,
+        r.runs.iter().map(|x| x.steps).sum(),
+    ))
 }
 
 pub fn run(as_json: bool) -> Result<(), String> {

@@ -34,6 +34,8 @@ enum Command {
     Run(RunArgs),
     /// Measure µs per model step and the CPU time of the default validation sweep.
     Bench(BenchArgs),
+    /// Write planner formats from the gggv.json of an earlier sweep.
+    Export(ExportArgs),
 }
 
 /// Options shared by `sweep` and `run`.
@@ -96,6 +98,23 @@ struct SweepArgs {
     /// Worker threads (default: all cores). The result does not depend on it.
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
+    /// Also write planner formats into DIR, comma-separated: tumrt (polar NPY set of the TUM
+    /// 3-D planners), ggv-csv (TUMFTM ggv.csv + ax_max_machines.csv), mlts (point-mass CSV),
+    /// reference (the paper's 4-D array and flat CSV).
+    #[arg(long, value_name = "FORMATS", value_delimiter = ',')]
+    export: Vec<String>,
+}
+
+#[derive(Args)]
+struct ExportArgs {
+    /// The gggv.json of an earlier sweep (from the CLI or the web page).
+    result: PathBuf,
+    /// Formats, comma-separated: tumrt, ggv-csv, mlts, reference.
+    #[arg(long, value_name = "FORMATS", value_delimiter = ',', required = true)]
+    format: Vec<String>,
+    /// Output directory (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -142,6 +161,7 @@ fn main() -> ExitCode {
         Command::Sweep(a) => cmd_sweep(a),
         Command::Run(a) => cmd_run(a),
         Command::Bench(a) => bench::run(a.json),
+        Command::Export(a) => cmd_export(a),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -245,6 +265,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
     if a.no_insert_zero {
         setup.grid.insert_zero_ax = false;
     }
+    let formats = parse_formats(&a.export)?;
     if a.threads == Some(0) {
         return Err("invalid --threads = 0: must be a whole number >= 1".into());
     }
@@ -276,6 +297,9 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
 
     write(&a.common.out, "gggv.csv", &export::to_csv(&result))?;
     write(&a.common.out, "gggv.json", &export::to_json(&result))?;
+    if !formats.is_empty() {
+        export::write_exports(&result, &formats, &a.common.out).map_err(err)?;
+    }
     let s = Summary::of(&result);
     println!(
         "{} runs: {} feasible ({} understeer, {} oversteer), {} infeasible, {} failed; {} steps; wall {:.3} s, CPU {:.3} s; wrote {}",
@@ -290,6 +314,25 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
         cpu_s,
         a.common.out.join("gggv.csv").display()
     );
+    Ok(())
+}
+
+fn parse_formats(names: &[String]) -> Result<Vec<export::Format>, String> {
+    names
+        .iter()
+        .map(|n| n.trim().parse::<export::Format>().map_err(err))
+        .collect()
+}
+
+fn cmd_export(a: ExportArgs) -> Result<(), String> {
+    let formats = parse_formats(&a.format)?;
+    let text = std::fs::read_to_string(&a.result)
+        .map_err(|e| format!("cannot read {}: {e}", a.result.display()))?;
+    let result =
+        export::from_json(&text).map_err(|e| format!("cannot read {}: {e}", a.result.display()))?;
+    prepare_out(&a.out)?;
+    let files = export::write_exports(&result, &formats, &a.out).map_err(err)?;
+    println!("wrote {} files under {}", files.len(), a.out.display());
     Ok(())
 }
 
