@@ -116,6 +116,14 @@ function onWorkerMessage(e) {
       progress();
       scheduleDraw();
       break;
+    case 'records': // index, then the record, for each run finished on the pool
+      for (let k = 0; k < m.records.length; k += STRIDE + 1) {
+        app.records.set(m.records.subarray(k + 1, k + 1 + STRIDE), m.records[k] * STRIDE);
+      }
+      app.done += m.records.length / (STRIDE + 1);
+      progress();
+      scheduleDraw();
+      break;
     case 'done':
       finish(m);
       break;

@@ -4,7 +4,8 @@
 // Messages in:  {type: 'init', mode: 'threads'|'single', threads}   {type: 'bench', id, setups}
 //               {type: 'sweep', id, setup}   {type: 'cancel', id}   {type: 'single', id, index}
 // Messages out: {type: 'ready', mode, threads}   {type: 'started', id, runs, grid}
-//               {type: 'batch', id, start, records}   {type: 'done', id, csv, json, computeMs}
+//               {type: 'batch', id, start, records}   {type: 'records', id, records (index first)}
+//               {type: 'done', id, csv, json, computeMs}
 //               {type: 'cancelled', id, done}   {type: 'single', id, index, flat, phase, result}
 //               {type: 'bench', id, usPerStep: {model: µs}}   {type: 'error', id, message}
 //               {type: 'export', id, format, files: [{path, bytes}]}
@@ -12,6 +13,7 @@
 let wasm = null;
 let job = null; // the last finished (or running) SweepJob, kept for single runs
 let threads = 1;
+const STRIDE = 10; // values per run record (gggv-web RECORD_STRIDE)
 const cancelled = new Set();
 
 // Set before the first await, or the first message is lost.
@@ -63,8 +65,30 @@ async function sweep({ id, setup }) {
   job = current;
   const runs = current.len;
   self.postMessage({ type: 'started', id, runs, grid: JSON.parse(current.gridJson()) });
-  // Batches of about 80 ms keep results streaming and cancel responsive.
-  let batch = threads;
+  const t0 = performance.now();
+  if (threads > 1) {
+    // The whole grid on the pool at once (rayon balances long and short runs); results are
+    // collected every 40 ms.
+    current.start();
+    let done = 0;
+    for (;;) {
+      await new Promise((resolve) => setTimeout(resolve, 40));
+      if (cancelled.has(id)) current.cancel();
+      const finished = current.isFinished();
+      const records = current.poll();
+      done += records.length / (STRIDE + 1);
+      if (records.length) self.postMessage({ type: 'records', id, records }, [records.buffer]);
+      if (finished) break;
+    }
+    if (cancelled.delete(id)) {
+      self.postMessage({ type: 'cancelled', id, done });
+      return;
+    }
+    self.postMessage({ type: 'done', id, csv: current.csv(), json: current.json(), computeMs: performance.now() - t0 });
+    return;
+  }
+  // One thread: batches of about 80 ms keep results streaming and cancel responsive.
+  let batch = 1;
   let start = 0;
   let computeMs = 0;
   while (start < runs) {
@@ -74,14 +98,13 @@ async function sweep({ id, setup }) {
       self.postMessage({ type: 'cancelled', id, done: start });
       return;
     }
-    const t0 = performance.now();
+    const tb = performance.now();
     const records = current.runBatch(start, batch);
-    const ms = performance.now() - t0;
+    const ms = performance.now() - tb;
     computeMs += ms;
     self.postMessage({ type: 'batch', id, start, records }, [records.buffer]);
     start += batch;
-    const scaled = Math.round((batch * 80) / Math.max(ms, 1));
-    batch = Math.max(threads, Math.min(4096, Math.ceil(scaled / threads) * threads));
+    batch = Math.max(1, Math.min(4096, Math.round((batch * 80) / Math.max(ms, 1))));
   }
   self.postMessage({ type: 'done', id, csv: current.csv(), json: current.json(), computeMs });
 }
@@ -103,11 +126,22 @@ async function bench({ id, setups }) {
   for (const [name, setup] of Object.entries(setups)) {
     const one = new wasm.SweepJob(setup);
     let best = Infinity;
+    let steps = 0;
     for (let k = 0; k < 5; k++) {
       const t0 = performance.now();
       const rec = one.runBatch(0, 1);
       const ms = performance.now() - t0;
+      steps = rec[8];
       best = Math.min(best, (ms * 1000) / rec[8]);
+    }
+    if (steps < 1000) {
+      // The run ended at once (a diverging model): time plain steps instead, as the CLI does.
+      best = Infinity;
+      for (let k = 0; k < 5; k++) {
+        const t0 = performance.now();
+        one.stepPlainly(5000);
+        best = Math.min(best, ((performance.now() - t0) * 1000) / 5000);
+      }
     }
     one.free();
     usPerStep[name] = best;

@@ -171,6 +171,11 @@ impl Prepared {
         &self.grid
     }
 
+    /// The prepared model.
+    pub fn model(&self) -> &PreparedModel {
+        &self.model
+    }
+
     /// Number of runs.
     pub fn len(&self) -> usize {
         self.grid.len()

@@ -47,7 +47,7 @@ pub fn record_stride() -> usize {
 pub fn default_setup(model: &str, procedure: &str) -> Result<String, JsError> {
     let kind = ModelKind::parse(model).map_err(js_error)?;
     let procedure: Procedure = procedure.parse().map_err(js_error)?;
-    Ok(serde_json::to_string(&Setup::defaults(kind, procedure)).expect("serialises"))
+    Ok(serde_json::to_string(&Setup::defaults_for(model, kind, procedure)).expect("serialises"))
 }
 
 /// The OCD parameters of a setup (JSON) as a flat JSON map by OCD key, with its overrides
@@ -116,11 +116,33 @@ pub fn decode_share(fragment: &str) -> Result<String, JsError> {
     Ok(serde_json::json!({ "setup": setup, "view": view }).to_string())
 }
 
-/// A sweep in progress, run batch by batch.
+/// A sweep in progress: run batch by batch (`runBatch`, any build), or, in the threaded
+/// build, all at once on the pool in the background (`start`, then `poll` for the runs that
+/// finished, `cancel`), so rayon balances the whole grid over its threads.
 #[wasm_bindgen]
 pub struct SweepJob {
+    shared: std::sync::Arc<Shared>,
+}
+
+/// What the worker's thread and the pool's threads share.
+struct Shared {
     prepared: Prepared,
-    runs: Vec<Option<gggv::maneuver::RunResult>>,
+    runs: std::sync::Mutex<Vec<Option<gggv::maneuver::RunResult>>>,
+    /// Indices finished since the last `poll`.
+    fresh: std::sync::Mutex<Vec<usize>>,
+    cancel: std::sync::atomic::AtomicBool,
+    finished: std::sync::atomic::AtomicBool,
+}
+
+impl Shared {
+    #[cfg(feature = "threads")]
+    fn store(&self, index: usize, r: gggv::maneuver::RunResult) {
+        self.runs.lock().unwrap_or_else(|e| e.into_inner())[index] = Some(r);
+        self.fresh
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(index);
+    }
 }
 
 #[wasm_bindgen]
@@ -131,39 +153,114 @@ impl SweepJob {
         let setup = parse_setup(setup_json).map_err(js_error)?;
         let prepared = Prepared::new(&setup).map_err(js_error)?;
         let runs = vec![None; prepared.len()];
-        Ok(SweepJob { prepared, runs })
+        Ok(SweepJob {
+            shared: std::sync::Arc::new(Shared {
+                prepared,
+                runs: std::sync::Mutex::new(runs),
+                fresh: std::sync::Mutex::new(Vec::new()),
+                cancel: std::sync::atomic::AtomicBool::new(false),
+                finished: std::sync::atomic::AtomicBool::new(false),
+            }),
+        })
     }
 
     /// Number of runs.
     #[wasm_bindgen(getter)]
     pub fn len(&self) -> usize {
-        self.prepared.len()
+        self.shared.prepared.len()
     }
 
     /// Whether the grid is empty (never for a valid setup).
     #[wasm_bindgen(js_name = isEmpty)]
     pub fn is_empty(&self) -> bool {
-        self.prepared.is_empty()
+        self.shared.prepared.is_empty()
+    }
+
+    /// Starts every run on the thread pool and returns at once (threaded build only).
+    #[cfg(feature = "threads")]
+    pub fn start(&self) {
+        use rayon::prelude::*;
+        use std::sync::atomic::Ordering;
+        let shared = self.shared.clone();
+        rayon::spawn(move || {
+            (0..shared.prepared.len()).into_par_iter().for_each(|i| {
+                if shared.cancel.load(Ordering::Relaxed) {
+                    return;
+                }
+                let r = shared.prepared.run_one(i, None, Some(&shared.cancel));
+                shared.store(i, r);
+            });
+            shared.finished.store(true, Ordering::Release);
+        });
+    }
+
+    /// Records of the runs finished since the last call: `1 + RECORD_STRIDE` numbers each,
+    /// the grid index first.
+    pub fn poll(&self) -> Vec<f64> {
+        let fresh: Vec<usize> =
+            std::mem::take(&mut *self.shared.fresh.lock().unwrap_or_else(|e| e.into_inner()));
+        let runs = self.shared.runs.lock().unwrap_or_else(|e| e.into_inner());
+        let mut out = Vec::with_capacity(fresh.len() * (RECORD_STRIDE + 1));
+        for i in fresh {
+            if let Some(r) = &runs[i] {
+                out.push(i as f64);
+                records::push(&mut out, r);
+            }
+        }
+        out
+    }
+
+    /// Asks the background runs to stop (each stops within a few thousand steps).
+    pub fn cancel(&self) {
+        self.shared
+            .cancel
+            .store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// Whether the background runs have all returned (finished or cancelled).
+    #[wasm_bindgen(js_name = isFinished)]
+    pub fn is_finished(&self) -> bool {
+        self.shared
+            .finished
+            .load(std::sync::atomic::Ordering::Acquire)
     }
 
     /// Runs grid indices `start .. start + count` (on the thread pool when there is one) and
     /// returns their records, `RECORD_STRIDE` numbers per run.
     #[wasm_bindgen(js_name = runBatch)]
-    pub fn run_batch(&mut self, start: usize, count: usize) -> Vec<f64> {
-        let end = (start + count).min(self.runs.len());
-        let results = self.prepared.run_range(start..end, &Hooks::default());
+    pub fn run_batch(&self, start: usize, count: usize) -> Vec<f64> {
+        let end = (start + count).min(self.shared.prepared.len());
+        let results = self
+            .shared
+            .prepared
+            .run_range(start..end, &Hooks::default());
         let mut out = Vec::with_capacity(results.len() * RECORD_STRIDE);
         for (i, r) in results.into_iter().enumerate() {
             records::push(&mut out, &r);
-            self.runs[start + i] = Some(r);
+            self.shared.runs.lock().unwrap_or_else(|e| e.into_inner())[start + i] = Some(r);
         }
         out
+    }
+
+    /// Steps the model `steps` times from straight driving at grid point 0's speed with no
+    /// inputs (a plain cost measurement, as `gggv bench` does for a model whose QSS run ends
+    /// at once).
+    #[wasm_bindgen(js_name = stepPlainly)]
+    pub fn step_plainly(&self, steps: usize) {
+        let p = &self.shared.prepared;
+        p.model()
+            .step_plainly(&p.grid().target(0), p.setup().maneuver.dt_s, steps);
     }
 
     /// Whether every run is done.
     #[wasm_bindgen(js_name = isDone)]
     pub fn is_done(&self) -> bool {
-        self.runs.iter().all(Option::is_some)
+        self.shared
+            .runs
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .iter()
+            .all(Option::is_some)
     }
 
     /// `gggv.csv` of the finished sweep (the same bytes as the CLI).
@@ -206,29 +303,36 @@ impl SweepJob {
     /// The grid's axis values as JSON `{gz: [...], v: [...], ax: [...]}`.
     #[wasm_bindgen(js_name = gridJson)]
     pub fn grid_json(&self) -> String {
-        serde_json::to_string(self.prepared.grid()).expect("serialises")
+        serde_json::to_string(self.shared.prepared.grid()).expect("serialises")
     }
 
     /// Runs grid index `index` alone and returns its time series (see [`records::series`]).
     #[wasm_bindgen(js_name = runSingle)]
     pub fn run_single(&self, index: usize) -> Result<SingleRun, JsError> {
-        if index >= self.prepared.len() {
+        if index >= self.shared.prepared.len() {
             return Err(JsError::new(&format!(
                 "run {index} is not in the grid of {} runs",
-                self.prepared.len()
+                self.shared.prepared.len()
             )));
         }
         let mut ts = gggv::maneuver::TimeSeries::default();
-        let r = self.prepared.run_one(index, Some(&mut ts), None);
+        let r = self.shared.prepared.run_one(index, Some(&mut ts), None);
         Ok(records::series(&r, &ts))
     }
 }
 
 impl SweepJob {
     fn result(&self) -> Result<gggv::sweep::SweepResult, JsError> {
-        let runs: Option<Vec<_>> = self.runs.iter().copied().collect();
+        let runs: Option<Vec<_>> = self
+            .shared
+            .runs
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .iter()
+            .copied()
+            .collect();
         let runs = runs.ok_or_else(|| JsError::new("the sweep has not finished"))?;
-        Ok(self.prepared.clone().finish(runs))
+        Ok(self.shared.prepared.clone().finish(runs))
     }
 }
 
