@@ -3,7 +3,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{draw_error, padded, series_color, DrawResult, GgOptions, Mapping, RunPoint};
+use super::{
+    draw_error, draw_legend, padded, series_color, DrawResult, GgOptions, Mapping, RunPoint,
+};
 
 fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * (1.0 + a.abs())
@@ -145,23 +147,8 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .map_err(draw_error)?
         .label("infeasible a_x (at a_y = 0)")
         .legend(move |(x, y)| Cross::new((x + 9, y), 4, red.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(180, 180, 180))
-        .label_font(("sans-serif", 12))
-        .draw()
-        .map_err(draw_error)?;
+    draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     root.present().map_err(draw_error)?;
 
-    let (xr, yr) = chart.plotting_area().get_pixel_range();
-    Ok(Mapping {
-        left: xr.start,
-        right: xr.end,
-        top: yr.start,
-        bottom: yr.end,
-        x: [x0, x1],
-        y: [y0, y1],
-    })
+    Ok(Mapping::of(&chart, [x0, x1], [y0, y1]))
 }

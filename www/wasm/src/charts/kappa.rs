@@ -3,7 +3,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{draw_error, padded, parse_records, series_color, DrawResult, KappaOptions, Mapping};
+use super::{
+    draw_error, draw_legend, padded, parse_records, series_color, DrawResult, KappaOptions, Mapping,
+};
 
 pub(crate) fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
@@ -80,22 +82,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
             }
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(180, 180, 180))
-        .label_font(("sans-serif", 12))
-        .draw()
-        .map_err(draw_error)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     root.present().map_err(draw_error)?;
-    let (xr, yr) = chart.plotting_area().get_pixel_range();
-    Ok(Mapping {
-        left: xr.start,
-        right: xr.end,
-        top: yr.start,
-        bottom: yr.end,
-        x: [x0, x1],
-        y: [y0, y1],
-    })
+    Ok(Mapping::of(&chart, [x0, x1], [y0, y1]))
 }

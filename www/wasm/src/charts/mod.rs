@@ -60,6 +60,47 @@ pub(crate) struct Mapping {
     pub y: [f64; 2],
 }
 
+impl Mapping {
+    /// The mapping of a 2-D chart whose axes show `x` and `y`.
+    pub(crate) fn of<DB: DrawingBackend>(
+        chart: &Chart2d<'_, DB>,
+        x: [f64; 2],
+        y: [f64; 2],
+    ) -> Self {
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        Mapping {
+            left: xr.start,
+            right: xr.end,
+            top: yr.start,
+            bottom: yr.end,
+            x,
+            y,
+        }
+    }
+}
+
+/// A 2-D chart over f64 axes.
+pub(crate) type Chart2d<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// Draws the legend box of a chart at `position`, in the style every chart shares.
+pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> DrawResult<()> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(180, 180, 180))
+        .label_font(("sans-serif", 12))
+        .draw()
+        .map_err(draw_error)
+}
+
 /// One colour per speed (colour-blind-friendly order).
 pub(crate) fn series_color(i: usize) -> RGBColor {
     const COLORS: [RGBColor; 8] = [

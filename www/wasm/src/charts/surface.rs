@@ -3,7 +3,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{draw_error, series_color, DrawResult, RunPoint, SurfaceOptions};
+use super::{draw_error, draw_legend, series_color, DrawResult, RunPoint, SurfaceOptions};
 
 pub(crate) fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
@@ -79,13 +79,6 @@ pub(crate) fn draw<DB: DrawingBackend>(
                 PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
             });
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(180, 180, 180))
-        .label_font(("sans-serif", 12))
-        .draw()
-        .map_err(draw_error)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     root.present().map_err(draw_error)
 }

@@ -103,15 +103,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
             ))
             .map_err(draw_error)?;
         if k == 0 {
-            let (xr, yr) = chart.plotting_area().get_pixel_range();
-            mapping = Mapping {
-                left: xr.start,
-                right: xr.end,
-                top: yr.start,
-                bottom: yr.end,
-                x: [0.0, t_end],
-                y: [y0, y1],
-            };
+            mapping = Mapping::of(&chart, [0.0, t_end], [y0, y1]);
         }
     }
     root.present().map_err(draw_error)?;
