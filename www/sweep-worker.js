@@ -139,7 +139,7 @@ async function bench({ id, setups }) {
       best = Infinity;
       for (let k = 0; k < 5; k++) {
         const t0 = performance.now();
-        one.stepPlainly(5000);
+        one.stepPlainly(5000, 1e-4); // small enough for LINEAR to stay stable, as the CLI does
         best = Math.min(best, ((performance.now() - t0) * 1000) / 5000);
       }
     }
