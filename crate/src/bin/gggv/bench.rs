@@ -9,14 +9,14 @@ use serde_json::json;
 
 use crate::cpu;
 
+/// Step of the plain-stepping measurement [s]: LINEAR's default stiffness needs h < 0.15 ms.
+const PLAIN_STEP_S: f64 = 1e-4;
+
 /// Wall-clock µs per simulated step of a full QSS run (v = 40, g̃ = 9.81, a_x = 0), best of
 /// several repetitions so a busy machine disturbs it less; also the run's step count. A model
 /// whose run ends within a few steps (ocd-linear diverges) is timed over 5000 plain steps
 /// from the same start instead, at a step small enough to stay stable (`PLAIN_STEP_S`), so
 /// the cost of arithmetic on finite numbers is measured, not of a diverged state.
-/// Step of the plain-stepping measurement [s]: LINEAR's default stiffness needs h < 0.15 ms.
-const PLAIN_STEP_S: f64 = 1e-4;
-
 fn us_per_step(setup: &Setup) -> Result<(f64, u64), String> {
     let model = PreparedModel::new(setup).map_err(|e| e.to_string())?;
     let target = Target {
