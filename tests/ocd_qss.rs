@@ -15,6 +15,7 @@ fn mf52(dt: f64) -> Setup {
 fn ay_at(setup: &Setup, gz: f64) -> f64 {
     let target = Target {
         gz_mps2: gz,
+        mu: 1.0,
         v_mps: 40.0,
         ax_mps2: 0.0,
     };

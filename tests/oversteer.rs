@@ -88,6 +88,7 @@ fn the_limit_is_where_the_yaw_mode_starts_to_diverge() {
         };
         let target = Target {
             gz_mps2: 9.81,
+            mu: 1.0,
             v_mps: 30.0,
             ax_mps2: -3.0,
         };

@@ -49,6 +49,7 @@ fn single_run_at_40_mps_gives_sqrt_396() {
     let setup = Setup::default();
     let target = Target {
         gz_mps2: 9.81,
+        mu: 1.0,
         v_mps: 40.0,
         ax_mps2: 0.0,
     };

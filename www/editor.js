@@ -13,6 +13,8 @@ export const FIELDS = {
   'grid.v': ['Speed v', 'm/s'],
   'grid.ax': ['Longitudinal acceleration a_x', 'm/s²'],
   'grid.insert_zero_ax': ['Insert a_x = 0 when missing', ''],
+  'grid.mu': ['Friction scale μ (one value on the page)', '–'],
+  'grid.ax_adaptive_tol_mps2': ['Adaptive a_x tolerance (CLI only; 0 here)', 'm/s²'],
   'drive.rear_drive_share': ['Rear share of drive torque (cDiff)', '0–1'],
   'drive.brake_front_share': ['Front share of brake torque (brake balance)', '0–1'],
   'maneuver.procedure': ['Preset', ''],

@@ -195,37 +195,56 @@ impl std::fmt::Display for Range {
     }
 }
 
-/// The (g̃, v, a_x) grid. Run order: g̃ slowest, a_x fastest.
+/// The (g̃, μ, v, a_x) grid. Run order: g̃ slowest, then μ, then v, a_x fastest.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Grid {
     /// Total vertical acceleration g̃ [m/s²] (9.81 on a flat road).
     pub gz: Range,
+    /// Friction scale μ [–] (> 0): the model's grip times μ (the validation model's a_max,
+    /// the double-track model's λ on all four wheels). Default the single value 1.
+    pub mu: Range,
     /// Speed [m/s].
     pub v: Range,
-    /// Longitudinal acceleration a_x [m/s²].
+    /// Longitudinal acceleration a_x [m/s²]; with `ax_adaptive_tol_mps2` > 0 the coarse
+    /// starting set of the refinement.
     pub ax: Range,
     /// Insert a_x = 0 before the first positive value when it is missing (as the reference).
     pub insert_zero_ax: bool,
+    /// Adaptive a_x refinement [m/s²]: 0 (the default) runs the a_x values as given; a
+    /// tolerance > 0 refines every (g̃, μ, v) slice until both ends of its feasible a_x range
+    /// are bracketed to within it and no point of the envelope deviates more than it from
+    /// the chord of its neighbours (see [`crate::sweep`]).
+    pub ax_adaptive_tol_mps2: f64,
 }
 
 impl Default for Grid {
-    /// The reference default grid: v 30..50 in 3, g̃ 10..12 in 2, a_x −30..20 in 50 (+ 0).
+    /// The reference default grid: v 30..50 in 3, g̃ 10..12 in 2, a_x −30..20 in 50 (+ 0),
+    /// μ = 1, no refinement.
     fn default() -> Self {
         Self {
             gz: Range::new(10.0, 12.0, 2),
+            mu: Range::single(1.0),
             v: Range::new(30.0, 50.0, 3),
             ax: Range::new(-30.0, 20.0, 50),
             insert_zero_ax: true,
+            ax_adaptive_tol_mps2: 0.0,
         }
     }
 }
 
-/// The grid's values along each axis.
+fn default_mu_values() -> Vec<f64> {
+    vec![1.0]
+}
+
+/// The grid's values along each axis (for an adaptive grid, `ax` is the coarse set).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GridValues {
     /// g̃ values [m/s²].
     pub gz: Vec<f64>,
+    /// Friction scales μ [–] (older results without it read as `[1]`).
+    #[serde(default = "default_mu_values")]
+    pub mu: Vec<f64>,
     /// Speeds [m/s].
     pub v: Vec<f64>,
     /// a_x values [m/s²], with 0 inserted when asked.
@@ -233,9 +252,14 @@ pub struct GridValues {
 }
 
 impl GridValues {
-    /// Number of runs.
+    /// Number of runs of the cube (without adaptive probes).
     pub fn len(&self) -> usize {
-        self.gz.len() * self.v.len() * self.ax.len()
+        self.slices() * self.ax.len()
+    }
+
+    /// Number of (g̃, μ, v) slices.
+    pub fn slices(&self) -> usize {
+        self.gz.len() * self.mu.len() * self.v.len()
     }
 
     /// Whether the grid is empty.
@@ -243,22 +267,30 @@ impl GridValues {
         self.len() == 0
     }
 
-    /// (g̃, v, a_x) of run `index` in grid order.
+    /// (g̃, μ, v) of slice `slice` (index = i_gz · n_μ · n_v + i_μ · n_v + i_v), with a_x.
+    pub fn slice_target(&self, slice: usize, ax_mps2: f64) -> crate::maneuver::Target {
+        let nv = self.v.len();
+        let nmu = self.mu.len();
+        crate::maneuver::Target {
+            gz_mps2: self.gz[slice / (nv * nmu)],
+            mu: self.mu[(slice / nv) % nmu],
+            v_mps: self.v[slice % nv],
+            ax_mps2,
+        }
+    }
+
+    /// (g̃, μ, v, a_x) of run `index` in grid order.
     pub fn target(&self, index: usize) -> crate::maneuver::Target {
         let nax = self.ax.len();
-        let nv = self.v.len();
-        crate::maneuver::Target {
-            gz_mps2: self.gz[index / (nv * nax)],
-            v_mps: self.v[(index / nax) % nv],
-            ax_mps2: self.ax[index % nax],
-        }
+        self.slice_target(index / nax, self.ax[index % nax])
     }
 }
 
 impl Grid {
-    /// Checks the three ranges and the total size.
+    /// Checks the ranges, the refinement tolerance and the total size.
     pub fn validate(&self) -> Result<()> {
         self.gz.validate("grid.gz")?;
+        self.mu.validate("grid.mu")?;
         self.v.validate("grid.v")?;
         self.ax.validate("grid.ax")?;
         if self.v.min <= 1.0 {
@@ -271,17 +303,32 @@ impl Grid {
                 "g̃ must be > 0 m/s² (9.81 is a flat road)",
             ));
         }
+        if self.mu.min <= 0.0 {
+            return Err(Error::invalid(
+                "grid.mu",
+                self.mu,
+                "friction scales μ must be > 0 (1 = the model as parametrised)",
+            ));
+        }
+        let tol = self.ax_adaptive_tol_mps2;
+        if !(tol.is_finite() && tol >= 0.0) {
+            return Err(Error::invalid(
+                "grid.ax_adaptive_tol_mps2",
+                tol,
+                "must be a finite number >= 0 m/s² (0 = no adaptive refinement)",
+            ));
+        }
         let too_big = || {
             Error::invalid(
                 "grid",
                 format!(
-                    "{} x {} x {} runs",
-                    self.gz.count, self.v.count, self.ax.count
+                    "{} x {} x {} x {} runs",
+                    self.gz.count, self.mu.count, self.v.count, self.ax.count
                 ),
                 format!("at most {MAX_RUNS} runs per sweep"),
             )
         };
-        if [self.gz, self.v, self.ax]
+        if [self.gz, self.mu, self.v, self.ax]
             .iter()
             .any(|r| r.count > MAX_RUNS)
             || self.values_unchecked().len() > MAX_RUNS
@@ -306,6 +353,7 @@ impl Grid {
         }
         GridValues {
             gz: self.gz.values(),
+            mu: self.mu.values(),
             v: self.v.values(),
             ax,
         }

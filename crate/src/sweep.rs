@@ -1,7 +1,25 @@
-//! The sweep: every (g̃, v, a_x) of the grid, run in parallel, results in grid order.
+//! The sweep: every (g̃, μ, v, a_x) of the grid, run in parallel, results in grid order.
 //!
 //! Runs are independent and deterministic, so the result is bit-identical for any thread
 //! count. A run that fails is marked in its [`RunResult`]; the rest of the sweep goes on.
+//!
+//! # Adaptive a_x refinement
+//!
+//! With `grid.ax_adaptive_tol_mps2` = TOL > 0 the a_x values of the grid are a coarse start;
+//! after they ran, every (g̃, μ, v) slice is refined in rounds ([`Prepared::refine`]):
+//!
+//! 1. **Ends.** Between the last infeasible and the first feasible a_x, and between the last
+//!    feasible and the next a_x above it, the midpoint is run, and the bracket halved again,
+//!    until it is narrower than TOL (at most [`ADAPTIVE_MAX_BISECTIONS`] times per end).
+//! 2. **Chords.** Between every two neighbouring feasible runs the a_x midpoint is run; its
+//!    envelope point (|a_y,corr|, a_x) is measured against the straight chord of its two
+//!    neighbours, and where its distance exceeds TOL both halves are split the same way (to
+//!    a depth of [`ADAPTIVE_MAX_DEPTH`]).
+//!
+//! The new a_x values of one round, over all slices, run in parallel; the results are merged
+//! in a fixed order, so the refinement is as deterministic as the grid. The result keeps
+//! every run, probes included ([`RunResult::adaptive`]), slice after slice in grid order and
+//! sorted by a_x within a slice ([`SweepResult::slice_ranges`]).
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -31,15 +49,114 @@ pub struct Hooks<'a> {
     pub threads: Option<usize>,
 }
 
-/// A finished sweep: the setup, the grid's values and one result per run in grid order.
+/// Most bisections of one end of a slice's feasible a_x range (module docs).
+pub const ADAPTIVE_MAX_BISECTIONS: usize = 16;
+/// Deepest chord refinement between two neighbouring feasible runs (module docs).
+pub const ADAPTIVE_MAX_DEPTH: usize = 6;
+
+/// A finished sweep: the setup, the grid's values and the runs in grid order.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SweepResult {
     /// What was run.
     pub setup: Setup,
-    /// The grid's axis values.
+    /// The grid's axis values (for an adaptive sweep, `ax` is the coarse set).
     pub grid: GridValues,
-    /// One result per run, index = (i_gz · n_v + i_v) · n_ax + i_ax.
+    /// The runs. For a cube one per grid point, index = ((i_gz · n_μ + i_μ) · n_v + i_v) ·
+    /// n_ax + i_ax; for an adaptive sweep every run, slices in that order, each sorted by a_x.
     pub runs: Vec<RunResult>,
+}
+
+impl SweepResult {
+    /// Whether the a_x values were refined adaptively.
+    pub fn is_adaptive(&self) -> bool {
+        self.setup.grid.ax_adaptive_tol_mps2 > 0.0
+    }
+
+    /// The runs of every (g̃, μ, v) slice as index ranges into `runs`, in slice order
+    /// (i_gz · n_μ · n_v + i_μ · n_v + i_v; see [`GridValues::slice_target`]). Checks that the
+    /// runs are in grid order: for a cube one run per grid point, for an adaptive sweep each
+    /// slice's runs together and strictly increasing in a_x.
+    pub fn slice_ranges(&self) -> Result<Vec<std::ops::Range<usize>>> {
+        let g = &self.grid;
+        let n_slices = g.slices();
+        let bad = |value: String, allowed: String| Error::invalid("sweep result", value, allowed);
+        if g.is_empty() {
+            return Err(bad(
+                "an empty grid".into(),
+                "a sweep result needs at least one grid point".into(),
+            ));
+        }
+        if !self.is_adaptive() {
+            if self.runs.len() != g.len() {
+                return Err(bad(
+                    format!("{} runs for a grid of {} points", self.runs.len(), g.len()),
+                    "an export needs one run per grid point (a finished sweep)".into(),
+                ));
+            }
+            if let Some((i, r)) = self
+                .runs
+                .iter()
+                .enumerate()
+                .find(|(i, r)| r.target != g.target(*i))
+            {
+                return Err(bad(
+                    format!("run {i} at {:?}", r.target),
+                    format!(
+                        "runs must be in grid order (g̃ slowest, then μ, v, a_x fastest); run \
+                         {i} is {:?} in the grid",
+                        g.target(i)
+                    ),
+                ));
+            }
+            let n_ax = g.ax.len();
+            return Ok((0..n_slices).map(|s| s * n_ax..(s + 1) * n_ax).collect());
+        }
+        let in_slice = |s: usize, t: &Target| {
+            let k = g.slice_target(s, t.ax_mps2);
+            k.gz_mps2 == t.gz_mps2 && k.mu == t.mu && k.v_mps == t.v_mps
+        };
+        let mut ranges = Vec::with_capacity(n_slices);
+        let mut start = 0;
+        for (i, r) in self.runs.iter().enumerate() {
+            let t = &r.target;
+            let s = ranges.len();
+            if i > start && in_slice(s, t) {
+                if t.ax_mps2.total_cmp(&self.runs[i - 1].target.ax_mps2)
+                    != std::cmp::Ordering::Greater
+                {
+                    return Err(bad(
+                        format!("run {i} at {t:?}"),
+                        "the runs of an adaptive slice must be sorted by a_x, each a_x once".into(),
+                    ));
+                }
+                continue;
+            }
+            if i > start {
+                ranges.push(start..i);
+                start = i;
+            }
+            if ranges.len() >= n_slices || !in_slice(ranges.len(), t) {
+                return Err(bad(
+                    format!("run {i} at {t:?}"),
+                    format!(
+                        "runs must come slice after slice in grid order (g̃ slowest, then μ, \
+                         v); the next slice is {:?}",
+                        (ranges.len() < n_slices).then(|| g.slice_target(ranges.len(), f64::NAN))
+                    ),
+                ));
+            }
+        }
+        if !self.runs.is_empty() {
+            ranges.push(start..self.runs.len());
+        }
+        if ranges.len() != n_slices {
+            return Err(bad(
+                format!("{} slices with runs", ranges.len()),
+                format!("every one of the grid's {n_slices} (g̃, μ, v) slices needs its runs"),
+            ));
+        }
+        Ok(ranges)
+    }
 }
 
 /// A model ready to run: built and checked once, cloned fresh for every run.
@@ -135,6 +252,13 @@ pub fn run_single(setup: &Setup, target: &Target) -> Result<(RunResult, TimeSeri
     if target.gz_mps2 <= 0.0 {
         return Err(Error::invalid("gz", target.gz_mps2, "g̃ must be > 0 m/s²"));
     }
+    if !(target.mu.is_finite() && target.mu > 0.0) {
+        return Err(Error::invalid(
+            "mu",
+            target.mu,
+            "the friction scale μ must be a finite number > 0",
+        ));
+    }
     let model = PreparedModel::new(setup)?;
     let mut ts = TimeSeries::default();
     let result = model.run(setup, target, Some(&mut ts), None);
@@ -213,6 +337,121 @@ impl Prepared {
             .collect()
     }
 
+    /// The adaptive refinement of the module docs over the cube's results `runs` (in grid
+    /// order, as [`Prepared::run_range`] gives them), on rayon's current pool: every run,
+    /// probes included, slice after slice, sorted by a_x within a slice. Returns `runs` as they
+    /// are when the setup asks for no refinement. `hooks.on_result` gets the probes with
+    /// indices from the cube's size on, in the order they were started; `hooks.progress` a
+    /// total that grows with every round.
+    pub fn refine(&self, runs: Vec<RunResult>, hooks: &Hooks) -> Vec<RunResult> {
+        let tol = self.setup.grid.ax_adaptive_tol_mps2;
+        if tol <= 0.0 || runs.len() != self.len() {
+            return runs;
+        }
+        let n_ax = self.grid.ax.len();
+        let mut slices: Vec<Vec<RunResult>> = runs.chunks(n_ax).map(|c| c.to_vec()).collect();
+        let mut next_index = self.len();
+        let cancelled = || hooks.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+
+        // 1. Both ends of every slice's feasible a_x range, bisected to TOL.
+        for _ in 0..ADAPTIVE_MAX_BISECTIONS {
+            let mut requests = Vec::new();
+            for (s, runs) in slices.iter().enumerate() {
+                let feasible = |r: &RunResult| r.status.is_feasible();
+                let (Some(first), Some(last)) = (
+                    runs.iter().position(feasible),
+                    runs.iter().rposition(feasible),
+                ) else {
+                    continue;
+                };
+                let ax = |i: usize| runs[i].target.ax_mps2;
+                if first > 0 && ax(first) - ax(first - 1) >= tol {
+                    requests.push((s, 0.5 * (ax(first - 1) + ax(first))));
+                }
+                if last + 1 < runs.len() && ax(last + 1) - ax(last) >= tol {
+                    requests.push((s, 0.5 * (ax(last) + ax(last + 1))));
+                }
+            }
+            if requests.is_empty() || cancelled() {
+                break;
+            }
+            let results = self.run_probes(&requests, &mut next_index, hooks);
+            for ((s, _), r) in requests.iter().zip(results) {
+                insert_sorted(&mut slices[*s], r);
+            }
+        }
+
+        // 2. Chords: (slice, a_x below, a_x above, depth) of the intervals to split.
+        let mut intervals: Vec<(usize, f64, f64, usize)> = Vec::new();
+        for (s, runs) in slices.iter().enumerate() {
+            for w in runs.windows(2) {
+                if envelope_point(&w[0]).is_some() && envelope_point(&w[1]).is_some() {
+                    intervals.push((s, w[0].target.ax_mps2, w[1].target.ax_mps2, 1));
+                }
+            }
+        }
+        while !intervals.is_empty() && !cancelled() {
+            let requests: Vec<(usize, f64)> = intervals
+                .iter()
+                .map(|&(s, lo, hi, _)| (s, 0.5 * (lo + hi)))
+                .collect();
+            let results = self.run_probes(&requests, &mut next_index, hooks);
+            let mut next = Vec::new();
+            for (&(s, lo, hi, depth), r) in intervals.iter().zip(results) {
+                let mid = r.target.ax_mps2;
+                let deviation = {
+                    let runs = &slices[s];
+                    let at = |ax: f64| {
+                        runs.binary_search_by(|x| x.target.ax_mps2.total_cmp(&ax))
+                            .ok()
+                            .and_then(|i| envelope_point(&runs[i]))
+                    };
+                    match (at(lo), envelope_point(&r), at(hi)) {
+                        (Some(a), Some(p), Some(b)) => Some(chord_distance(a, p, b)),
+                        _ => None,
+                    }
+                };
+                insert_sorted(&mut slices[s], r);
+                if deviation.is_some_and(|d| d > tol) && depth < ADAPTIVE_MAX_DEPTH {
+                    next.push((s, lo, mid, depth + 1));
+                    next.push((s, mid, hi, depth + 1));
+                }
+            }
+            intervals = next;
+        }
+        slices.concat()
+    }
+
+    /// Runs the probes (slice, a_x) in parallel; results in the order of `requests`.
+    fn run_probes(
+        &self,
+        requests: &[(usize, f64)],
+        next_index: &mut usize,
+        hooks: &Hooks,
+    ) -> Vec<RunResult> {
+        let first = *next_index;
+        *next_index += requests.len();
+        let total = *next_index;
+        let done = AtomicUsize::new(first);
+        requests
+            .par_iter()
+            .enumerate()
+            .map(|(k, &(s, ax))| {
+                let target = self.grid.slice_target(s, ax);
+                let mut result = self.model.run(&self.setup, &target, None, hooks.cancel);
+                result.adaptive = true;
+                if let Some(f) = hooks.on_result {
+                    f(first + k, &result);
+                }
+                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                if let Some(f) = hooks.progress {
+                    f(n, total);
+                }
+                result
+            })
+            .collect()
+    }
+
     /// Wraps all results (in grid order) into a [`SweepResult`].
     pub fn finish(self, runs: Vec<RunResult>) -> SweepResult {
         SweepResult {
@@ -223,10 +462,34 @@ impl Prepared {
     }
 }
 
-/// Runs the whole grid of `setup`.
+/// The envelope point (|a_y,corr|, a_x) [m/s²] of a feasible run with a finite a_y.
+fn envelope_point(r: &RunResult) -> Option<(f64, f64)> {
+    r.ay_corr_mps2
+        .filter(|ay| r.status.is_feasible() && ay.is_finite())
+        .map(|ay| (ay.abs(), r.target.ax_mps2))
+}
+
+/// Distance of `p` from the straight line through `a` and `b` (points in the (a_y, a_x)
+/// plane) [m/s²].
+fn chord_distance(a: (f64, f64), p: (f64, f64), b: (f64, f64)) -> f64 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let length = (dx * dx + dy * dy).sqrt();
+    ((dx * (p.1 - a.1) - dy * (p.0 - a.0)) / length).abs()
+}
+
+/// Inserts `r` into `runs` (sorted by a_x) at its a_x.
+fn insert_sorted(runs: &mut Vec<RunResult>, r: RunResult) {
+    let at = runs.partition_point(|x| x.target.ax_mps2 < r.target.ax_mps2);
+    runs.insert(at, r);
+}
+
+/// Runs the whole grid of `setup` (and its adaptive refinement when the setup asks for it).
 pub fn run(setup: &Setup, hooks: &Hooks) -> Result<SweepResult> {
     let prepared = Prepared::new(setup)?;
-    let all = || prepared.run_range(0..prepared.len(), hooks);
+    let all = || {
+        let runs = prepared.run_range(0..prepared.len(), hooks);
+        prepared.refine(runs, hooks)
+    };
     let runs = match hooks.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n)

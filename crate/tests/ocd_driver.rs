@@ -8,6 +8,7 @@ use gggv::model::ocd::OcdModel;
 
 const TARGET: Target = Target {
     gz_mps2: 9.81,
+    mu: 1.0,
     v_mps: 40.0,
     ax_mps2: 0.0,
 };

@@ -15,19 +15,36 @@ pub const JSON_FORMAT: &str = "gggv-result";
 /// Version of the `gggv.json` layout.
 pub const JSON_VERSION: u32 = 1;
 
-/// `gggv.csv`: one row per run in grid order. Numbers use Rust's shortest round-trip form,
-/// so they read back to the same f64; a missing value is an empty field.
+/// The header of `gggv.csv` for a μ sweep: [`CSV_HEADER`] with `mu` after `gz_mps2`.
+pub const CSV_HEADER_MU: &str =
+    "gz_mps2,mu,v_mps,ax_mps2,ay_max_mps2,ay_body_mps2,beta_rad,kappa_mps2_per_rad,status,steps,simulated_s";
+
+/// Whether `gggv.csv` of this result has the `mu` column: when the grid's μ is anything but
+/// the default single value 1.
+pub fn csv_has_mu(result: &SweepResult) -> bool {
+    result.setup.grid.mu != crate::setup::Range::single(1.0)
+}
+
+/// `gggv.csv`: one row per run in grid order (for an adaptive sweep: slices in grid order,
+/// every run of a slice, probes included, sorted by a_x). Numbers use Rust's shortest
+/// round-trip form, so they read back to the same f64; a missing value is an empty field.
+/// The `mu` column (after `gz_mps2`) is there only for a grid with μ other than the single 1
+/// ([`csv_has_mu`]), so a plain sweep keeps [`CSV_HEADER`].
 pub fn to_csv(result: &SweepResult) -> String {
+    let with_mu = csv_has_mu(result);
     let mut s = String::with_capacity(96 * (result.runs.len() + 1));
-    s.push_str(CSV_HEADER);
+    s.push_str(if with_mu { CSV_HEADER_MU } else { CSV_HEADER });
     s.push('\n');
     let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
     for r in &result.runs {
         let t = &r.target;
+        let _ = write!(s, "{},", t.gz_mps2);
+        if with_mu {
+            let _ = write!(s, "{},", t.mu);
+        }
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{}",
-            t.gz_mps2,
+            "{},{},{},{},{},{},{},{},{}",
             t.v_mps,
             t.ax_mps2,
             opt(r.ay_corr_mps2),

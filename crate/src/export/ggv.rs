@@ -118,13 +118,13 @@ impl Ggv {
 /// The ggv content of `result`'s flat-road slice. Refuses a speed without a feasible run,
 /// without a feasible a_x ≤ 0 or a_x ≥ 0, and limits outside the reader's ranges.
 pub fn ggv(result: &SweepResult) -> Result<Ggv> {
-    slices::check(result)?;
+    let sl = slices::check(result)?;
     let g = &result.grid;
     let i_g = slices::flat_road_index(&g.gz);
     let gz = g.gz[i_g];
     let mut rows = Vec::with_capacity(g.v.len());
     for (i_v, &v) in g.v.iter().enumerate() {
-        let pts = slices::feasible_points(slices::slice(result, i_g, i_v), Frame::Velocity);
+        let pts = slices::feasible_points(sl.slice(i_g, i_v), Frame::Velocity);
         let refuse = |why: String| {
             Error::invalid("ggv-csv slice", format!("v = {v} m/s, g̃ = {gz} m/s²"), why)
         };

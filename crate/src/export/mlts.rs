@@ -70,7 +70,7 @@ impl Mlts {
 /// The MLTS content of `result`'s flat-road slice. Refuses grids with fewer than
 /// [`MIN_SPEEDS`] speeds and a speed with fewer than [`MIN_POINTS`] envelope points.
 pub fn mlts(result: &SweepResult) -> Result<Mlts> {
-    slices::check(result)?;
+    let sl = slices::check(result)?;
     let g = &result.grid;
     if g.v.len() < MIN_SPEEDS {
         let v: Vec<String> = g.v.iter().map(|x| x.to_string()).collect();
@@ -87,7 +87,7 @@ pub fn mlts(result: &SweepResult) -> Result<Mlts> {
     let gz = g.gz[i_g];
     let mut points = Vec::new();
     for (i_v, &v) in g.v.iter().enumerate() {
-        let mut pts = slices::feasible_points(slices::slice(result, i_g, i_v), Frame::Velocity);
+        let mut pts = slices::feasible_points(sl.slice(i_g, i_v), Frame::Velocity);
         if let (Some(&first), Some(&last)) = (pts.first(), pts.last()) {
             if first.0 < 0.0 && first.1 > 0.0 {
                 pts.insert(0, (first.0, 0.0));

@@ -26,7 +26,10 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
-pub use gggv::{from_json, to_csv, to_json, Summary, CSV_HEADER, JSON_FORMAT, JSON_VERSION};
+pub use gggv::{
+    csv_has_mu, from_json, to_csv, to_json, Summary, CSV_HEADER, CSV_HEADER_MU, JSON_FORMAT,
+    JSON_VERSION,
+};
 pub use slices::Frame;
 
 use crate::error::{Error, Result};

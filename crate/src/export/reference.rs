@@ -80,13 +80,13 @@ pub fn fields(run: &RunResult) -> [f64; 5] {
 
 /// `gg_array` flattened in C order (shape (N_g, N_V, N_ax, 5)).
 pub fn gg_array(result: &SweepResult) -> Result<Vec<f64>> {
-    slices::check(result)?;
+    slices::check_cube(result, "reference")?;
     Ok(result.runs.iter().flat_map(fields).collect())
 }
 
 /// `gggv_results.csv`.
 pub fn results_csv(result: &SweepResult) -> Result<String> {
-    slices::check(result)?;
+    slices::check_cube(result, "reference")?;
     let mut s = String::with_capacity(64 * (result.runs.len() + 1));
     s.push_str(CSV_HEADER);
     s.push('\n');

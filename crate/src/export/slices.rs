@@ -25,43 +25,54 @@ impl Frame {
     }
 }
 
-/// Checks that the result holds one run per grid point, in grid order.
-pub(crate) fn check(result: &SweepResult) -> Result<()> {
-    let g = &result.grid;
-    if g.is_empty() || result.runs.len() != g.len() {
-        return Err(Error::invalid(
-            "sweep result",
-            format!(
-                "{} runs for a grid of {} points",
-                result.runs.len(),
-                g.len()
-            ),
-            "an export needs one run per grid point (a finished sweep)",
-        ));
-    }
-    if let Some((i, r)) = result
-        .runs
-        .iter()
-        .enumerate()
-        .find(|(i, r)| r.target != g.target(*i))
-    {
-        return Err(Error::invalid(
-            "sweep result",
-            format!("run {i} at {:?}", r.target),
-            format!(
-                "runs must be in grid order (g̃ slowest, a_x fastest); run {i} is {:?} in the grid",
-                g.target(i)
-            ),
-        ));
-    }
-    Ok(())
+/// The runs of a checked result by slice, for the exports that read (g̃, v) slices.
+pub(crate) struct Slices<'a> {
+    result: &'a SweepResult,
+    ranges: Vec<std::ops::Range<usize>>,
 }
 
-/// The runs of the (g̃ index `i_gz`, v index `i_v`) slice, in a_x order of the grid.
-pub(crate) fn slice(result: &SweepResult, i_gz: usize, i_v: usize) -> &[RunResult] {
-    let n_ax = result.grid.ax.len();
-    let start = (i_gz * result.grid.v.len() + i_v) * n_ax;
-    &result.runs[start..start + n_ax]
+impl<'a> Slices<'a> {
+    /// The runs of the (g̃ index `i_gz`, v index `i_v`) slice (of the one μ), sorted by a_x.
+    pub(crate) fn slice(&self, i_gz: usize, i_v: usize) -> &'a [RunResult] {
+        let range = self.ranges[i_gz * self.result.grid.v.len() + i_v].clone();
+        &self.result.runs[range]
+    }
+}
+
+/// Checks that the result holds its runs in grid order (every slice sorted by a_x, as a cube
+/// or after adaptive refinement) with one friction scale μ, and splits it into slices. The
+/// exports describe a car on one road surface; a μ sweep is exported one μ at a time.
+pub(crate) fn check(result: &SweepResult) -> Result<Slices<'_>> {
+    let ranges = result.slice_ranges()?;
+    let mu = &result.grid.mu;
+    if mu.len() != 1 {
+        let values: Vec<String> = mu.iter().map(|x| x.to_string()).collect();
+        return Err(Error::invalid(
+            "grid.mu",
+            format!("[{}]", values.join(", ")),
+            "the planner exports hold one friction scale μ; export a sweep with a single \
+             --mu value (one sweep per μ)",
+        ));
+    }
+    Ok(Slices { result, ranges })
+}
+
+/// [`check`], and that the result is a cube (no adaptive refinement): what the formats with
+/// a fixed a_x axis need.
+pub(crate) fn check_cube<'a>(result: &'a SweepResult, format: &str) -> Result<Slices<'a>> {
+    let slices = check(result)?;
+    if result.is_adaptive() {
+        return Err(Error::invalid(
+            "grid.ax_adaptive_tol_mps2",
+            result.setup.grid.ax_adaptive_tol_mps2,
+            format!(
+                "the {format} export needs the same a_x values in every slice (an array over \
+                 a_x); export a sweep without --ax-adaptive (tumrt, ggv-csv and mlts read \
+                 adaptive sweeps)"
+            ),
+        ));
+    }
+    Ok(slices)
 }
 
 /// The feasible points (a_x, a_y) [m/s²] of a slice, sorted by a_x: runs that found a limit

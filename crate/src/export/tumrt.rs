@@ -639,7 +639,7 @@ fn check_list(name: &str, values: &[f64], what: &str, why_two: &str) -> Result<(
 /// what is allowed) grids with fewer than 2 speeds or g̃ values, values ≤ 0 or not strictly
 /// increasing, and any slice whose envelope does not enclose the origin (module docs).
 pub fn polar_set(result: &SweepResult, frame: Frame) -> Result<PolarSet> {
-    slices::check(result)?;
+    let sl = slices::check(result)?;
     let g = &result.grid;
     check_list(
         "grid.v",
@@ -659,7 +659,7 @@ pub fn polar_set(result: &SweepResult, frame: Frame) -> Result<PolarSet> {
     let mut diamonds = Vec::with_capacity(nv * ng);
     for i_v in 0..nv {
         for i_g in 0..ng {
-            let points = slices::feasible_points(slices::slice(result, i_g, i_v), frame);
+            let points = slices::feasible_points(sl.slice(i_g, i_v), frame);
             let env = Envelope::new(&points).map_err(|why| {
                 Error::invalid(
                     "tumrt slice",

@@ -35,10 +35,19 @@ pub const G_MPS2: f64 = 9.81;
 pub struct Target {
     /// Total vertical acceleration g̃ [m/s²] (9.81 on a flat road; the paper's a_z).
     pub gz_mps2: f64,
+    /// Friction scale μ [–]: multiplies the model's grip (the validation model's a_max, the
+    /// double-track model's λ on all four wheels); 1 is the model as parametrised. Older
+    /// results without it read as 1.
+    #[serde(default = "one")]
+    pub mu: f64,
     /// Speed held during the run [m/s].
     pub v_mps: f64,
     /// Emulated longitudinal acceleration a_x [m/s²].
     pub ax_mps2: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// How a run ended, as written to the CSV.
@@ -177,6 +186,10 @@ pub struct RunResult {
     pub steps: u64,
     /// Simulated time [s].
     pub simulated_s: f64,
+    /// Whether the run is a probe of the adaptive a_x refinement (`grid.ax_adaptive_tol_mps2`)
+    /// rather than a point of the coarse grid. Older results without it read as `false`.
+    #[serde(default)]
+    pub adaptive: bool,
 }
 
 /// One recorded sample of a run's time series.
@@ -276,6 +289,7 @@ pub fn run<M: VehicleModel>(
         v_x_mps: v_set,
         wheel_speed_radps: [wf, wf, wr, wr],
     });
+    model.set_friction_scale(target.mu);
     let mass = model.mass_kg();
     let fx_ext_full = -mass * target.ax_mps2;
     let fz_ext_full = -mass * (target.gz_mps2 - G_MPS2);
@@ -572,6 +586,7 @@ pub fn run<M: VehicleModel>(
         delta_rate_radps: delta_rate,
         steps,
         simulated_s: steps as f64 * dt,
+        adaptive: false,
     }
 }
 

@@ -63,6 +63,12 @@ pub trait VehicleModel {
     fn rolling_radii_m(&self) -> (f64, f64);
     /// Puts the model into `initial`, everything else at rest / static equilibrium.
     fn reset(&mut self, initial: &InitialState);
+    /// Scales the grip of every tire (or of the model's force limit) by `mu` > 0 for the
+    /// following steps; 1 is the model as parametrised. The driver calls it once per run,
+    /// right after [`VehicleModel::reset`], with the target's μ (`grid.mu`). The default
+    /// ignores it: a model without a notion of friction gives the same limit for every μ, so
+    /// a model that should honour a μ sweep must implement it.
+    fn set_friction_scale(&mut self, _mu: f64) {}
     /// Sets the inputs for the following steps (zero-order hold).
     fn set_inputs(&mut self, inputs: &Inputs);
     /// Advances the model by `dt_s` seconds.

@@ -58,8 +58,15 @@ impl ValidationParams {
 
     /// The analytic answer: a_y,max at a commanded a_x, or `None` where a_x is infeasible.
     pub fn analytic_ay_max(&self, ax_mps2: f64) -> Option<f64> {
+        self.analytic_ay_max_mu(ax_mps2, 1.0)
+    }
+
+    /// The analytic answer at friction scale μ: a_y,max = √((μ·a_max)² − (a_x + d)²), or
+    /// `None` where a_x is infeasible (the drag is not scaled).
+    pub fn analytic_ay_max_mu(&self, ax_mps2: f64, mu: f64) -> Option<f64> {
+        let a = self.a_max_mps2 * mu;
         let fx = ax_mps2 + self.drag_mps2;
-        (fx.abs() <= self.a_max_mps2).then(|| (self.a_max_mps2 * self.a_max_mps2 - fx * fx).sqrt())
+        (fx.abs() <= a).then(|| (a * a - fx * fx).sqrt())
     }
 }
 
@@ -67,6 +74,8 @@ impl ValidationParams {
 #[derive(Clone, Debug)]
 pub struct PointMassValidation {
     p: ValidationParams,
+    /// Friction scale μ: the force circle's radius is μ·a_max·m.
+    mu: f64,
     /// Integrated state: the speed v [m/s].
     v_mps: f64,
     /// Terms that are constant while the inputs are held (see [`Held`]).
@@ -94,6 +103,7 @@ impl PointMassValidation {
         p.validate()?;
         Ok(Self {
             p,
+            mu: 1.0,
             v_mps: 0.0,
             held: Held::default(),
             out: Outputs::default(),
@@ -145,11 +155,15 @@ impl VehicleModel for PointMassValidation {
         };
     }
 
+    fn set_friction_scale(&mut self, mu: f64) {
+        self.mu = mu;
+    }
+
     fn set_inputs(&mut self, inputs: &Inputs) {
         let p = &self.p;
         let m = p.mass_kg;
         let t = &inputs.wheel_torque_nm;
-        let f_max = p.a_max_mps2 * m;
+        let f_max = p.a_max_mps2 * self.mu * m;
         let fx_req = (t[0] + t[1] + t[2] + t[3]) / p.wheel_radius_m;
         let fx = fx_req.clamp(-f_max, f_max);
         let fy_max = crate::num::max0(f_max * f_max - fx * fx).sqrt();

@@ -30,6 +30,33 @@ fn parse_setup(json: &str) -> Result<Setup, gggv::Error> {
     Setup::from_text(json, "the page's settings", None, None)
 }
 
+/// What the page can show: its charts and index arithmetic are for a cube with one μ.
+fn page_limits(setup: &Setup) -> Result<(), gggv::Error> {
+    if setup.grid.mu.count > 1 {
+        return Err(gggv::Error::invalid(
+            "grid.mu",
+            setup.grid.mu,
+            "the page runs one friction scale μ at a time (a single value > 0); sweep \
+             several with gggv sweep --mu",
+        ));
+    }
+    if setup.grid.ax_adaptive_tol_mps2 != 0.0 {
+        return Err(gggv::Error::invalid(
+            "grid.ax_adaptive_tol_mps2",
+            setup.grid.ax_adaptive_tol_mps2,
+            "the page runs the a_x grid as given (0); refine adaptively with gggv sweep \
+             --ax-adaptive",
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a setup against the page's limits and prepares its sweep.
+fn prepare(setup: &Setup) -> Result<Prepared, gggv::Error> {
+    page_limits(setup)?;
+    Prepared::new(setup)
+}
+
 /// Whether this module was built with the thread pool.
 #[wasm_bindgen(js_name = hasThreads)]
 pub fn has_threads() -> bool {
@@ -80,7 +107,7 @@ struct Checked {
 /// Checks a setup (JSON). Returns `{ok, field, message, runs}` as JSON; never throws.
 #[wasm_bindgen(js_name = checkSetup)]
 pub fn check_setup(json: &str) -> String {
-    let checked = match parse_setup(json).and_then(|s| Prepared::new(&s)) {
+    let checked = match parse_setup(json).and_then(|s| prepare(&s)) {
         Ok(p) => Checked {
             ok: true,
             field: None,
@@ -129,7 +156,7 @@ impl SweepJob {
     #[wasm_bindgen(constructor)]
     pub fn new(setup_json: &str) -> Result<SweepJob, JsError> {
         let setup = parse_setup(setup_json).map_err(js_error)?;
-        let prepared = Prepared::new(&setup).map_err(js_error)?;
+        let prepared = prepare(&setup).map_err(js_error)?;
         let runs = vec![None; prepared.len()];
         Ok(SweepJob { prepared, runs })
     }

@@ -17,6 +17,7 @@ fn us_per_step(setup: &Setup) -> Result<(f64, u64), String> {
     let model = PreparedModel::new(setup).map_err(|e| e.to_string())?;
     let target = Target {
         gz_mps2: 9.81,
+        mu: 1.0,
         v_mps: 40.0,
         ax_mps2: 0.0,
     };

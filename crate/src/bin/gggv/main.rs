@@ -92,9 +92,20 @@ struct SweepArgs {
     /// before the first positive value unless --no-insert-zero. Default -30:20:50.
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     ax: Option<String>,
+    /// Friction scales μ [–] (> 0; 1 = the model as parametrised) as min:max:count, or one
+    /// value: the validation model's a_max, the double-track model's λ on all four wheels.
+    /// Default 1. With it, gggv.csv gets a mu column after gz_mps2.
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    mu: Option<String>,
     /// Do not insert a_x = 0 into the a_x values.
     #[arg(long)]
     no_insert_zero: bool,
+    /// Refine a_x adaptively to TOL [m/s²] (> 0): --ax is the coarse start; each (g̃, μ, v)
+    /// slice then bisects both ends of its feasible a_x range to within TOL and inserts
+    /// midpoints where the envelope deviates from its chords by more than TOL. Every probe
+    /// is a row of gggv.csv, sorted by a_x within its slice.
+    #[arg(long, value_name = "TOL", allow_hyphen_values = true)]
+    ax_adaptive: Option<String>,
     /// Worker threads (default: all cores). The result does not depend on it.
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
@@ -140,6 +151,14 @@ struct RunArgs {
         default_value = "0"
     )]
     ax: String,
+    /// Friction scale μ [–] (> 0; 1 = the model as parametrised).
+    #[arg(
+        long,
+        value_name = "SCALE",
+        allow_hyphen_values = true,
+        default_value = "1"
+    )]
+    mu: String,
 }
 
 #[derive(Args)]
@@ -257,10 +276,28 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
         ("--v", &a.v, &mut setup.grid.v),
         ("--gz", &a.gz, &mut setup.grid.gz),
         ("--ax", &a.ax, &mut setup.grid.ax),
+        ("--mu", &a.mu, &mut setup.grid.mu),
     ] {
         if let Some(text) = text {
             *slot = Range::parse(flag, text).map_err(err)?;
         }
+    }
+    if let Some(text) = &a.mu {
+        if setup.grid.mu.min <= 0.0 {
+            return Err(format!(
+                "invalid --mu = {text}: friction scales μ must be > 0 (1 = the model as parametrised)"
+            ));
+        }
+    }
+    if let Some(text) = &a.ax_adaptive {
+        let tol = parse_number("--ax-adaptive", text)?;
+        if tol <= 0.0 {
+            return Err(format!(
+                "invalid --ax-adaptive = {text}: the tolerance must be a number > 0 m/s² \
+                 (leave the flag out for the plain a_x grid)"
+            ));
+        }
+        setup.grid.ax_adaptive_tol_mps2 = tol;
     }
     if a.no_insert_zero {
         setup.grid.insert_zero_ax = false;
@@ -354,6 +391,7 @@ fn cmd_run(a: RunArgs) -> Result<(), String> {
     let setup = load_setup(&a.common)?;
     let target = Target {
         gz_mps2: parse_number("--gz", &a.gz)?,
+        mu: parse_number("--mu", &a.mu)?,
         v_mps: parse_number("--v", &a.v)?,
         ax_mps2: parse_number("--ax", &a.ax)?,
     };
@@ -369,8 +407,9 @@ fn print_run(r: &RunResult) {
     let t = &r.target;
     let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| v.to_string());
     println!(
-        "g̃ = {} m/s², v = {} m/s, a_x = {} m/s²: {} ({})",
+        "g̃ = {} m/s², μ = {}, v = {} m/s, a_x = {} m/s²: {} ({})",
         t.gz_mps2,
+        t.mu,
         t.v_mps,
         t.ax_mps2,
         r.status.as_str(),

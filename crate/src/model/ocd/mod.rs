@@ -220,6 +220,13 @@ impl VehicleModel for OcdModel {
         dispatch!(self, m => m.reset(initial))
     }
 
+    /// μ becomes λ (`lambda_mue`) on all four wheels; the other external influences stay.
+    fn set_friction_scale(&mut self, mu: f64) {
+        let mut ext = *self.external();
+        ext.lambda_mue = [mu; 4];
+        self.set_external(&ext);
+    }
+
     fn set_inputs(&mut self, inputs: &Inputs) {
         dispatch!(self, m => m.set_inputs(inputs))
     }
