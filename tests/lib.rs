@@ -10,19 +10,19 @@ pub struct CircleErrors {
     pub feasible: usize,
     /// Points whose feasible/infeasible classification disagrees with the circle.
     pub misclassified: Vec<(f64, f64)>,
-    /// Mean |a_y − √(a_max² − (a_x + d)²)| over the feasible points [m/s²].
+    /// Mean |a_y − √((μ a_max)² − (a_x + d)²)| over the feasible points [m/s²].
     pub mean_abs: f64,
     /// Largest such error and the a_x where it occurs.
     pub max_abs: (f64, f64),
 }
 
-/// Compares every run with the analytic circle of `params`.
+/// Compares every run with the analytic circle of `params` at the run's friction scale μ.
 pub fn circle_errors(runs: &[RunResult], params: &ValidationParams) -> CircleErrors {
     let mut e = CircleErrors::default();
     let mut sum = 0.0;
     for r in runs {
         let ax = r.target.ax_mps2;
-        match (params.analytic_ay_max(ax), r.ay_corr_mps2) {
+        match (params.analytic_ay_max_mu(ax, r.target.mu), r.ay_corr_mps2) {
             (Some(exact), Some(got)) if r.status.is_feasible() => {
                 let err = (got - exact).abs();
                 sum += err;

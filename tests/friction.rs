@@ -1,0 +1,127 @@
+//! The friction scale μ as a sweep dimension: the validation model's circle of radius μ·a_max,
+//! the double-track model's λ on all four wheels, the CSV's `mu` column and determinism.
+
+use gggv::export;
+use gggv::maneuver::Status;
+use gggv::setup::{Range, Setup};
+use gggv::sweep::{self, Hooks};
+use gggv_tests::circle_errors;
+
+fn validation_mu_setup() -> Setup {
+    let mut s = Setup::default();
+    s.grid.v = Range::single(40.0);
+    s.grid.gz = Range::single(9.81);
+    s.grid.mu = Range::new(0.6, 1.0, 3);
+    // 24 values: none falls exactly on an end of a feasible range (−20μ − 2, 20μ − 2).
+    s.grid.ax = Range::new(-30.0, 20.0, 24);
+    s
+}
+
+/// a_y,max(μ) = √((20 μ)² − (a_x + 2)²) for μ in {0.6, 0.8, 1.0}, exact classification.
+#[test]
+fn validation_circle_scales_with_mu() {
+    let setup = validation_mu_setup();
+    let result = sweep::run(&setup, &Hooks::default()).unwrap();
+    let g = &result.grid;
+    assert_eq!(g.mu, vec![0.6, 0.8, 1.0]);
+    assert_eq!(result.runs.len(), 3 * g.ax.len());
+    for (i, r) in result.runs.iter().enumerate() {
+        assert_eq!(r.target, g.target(i));
+    }
+    // Grid order g̃, μ, v, a_x: the μ of a run changes every n_ax runs.
+    assert_eq!(result.runs[g.ax.len()].target.mu, 0.8);
+    let e = circle_errors(&result.runs, &setup.validation);
+    eprintln!("{e:?}");
+    assert!(e.misclassified.is_empty(), "{:?}", e.misclassified);
+    let feasible: usize =
+        g.mu.iter()
+            .map(|mu| {
+                g.ax.iter()
+                    .filter(|&&a| (a + 2.0).abs() <= 20.0 * mu)
+                    .count()
+            })
+            .sum();
+    assert_eq!(e.feasible, feasible);
+    assert!(e.mean_abs <= 1e-6, "mean |error| {} m/s²", e.mean_abs);
+    assert!(e.max_abs.0 <= 1e-4, "max |error| {:?}", e.max_abs);
+    assert!(result.runs.iter().all(|r| r.status != Status::Failed));
+}
+
+#[test]
+fn csv_has_a_mu_column_only_for_a_mu_grid() {
+    let setup = validation_mu_setup();
+    let csv = export::to_csv(&sweep::run(&setup, &Hooks::default()).unwrap());
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some(export::CSV_HEADER_MU));
+    assert!(lines.next().unwrap().starts_with("9.81,0.6,40,-30,"));
+    let mut plain = setup.clone();
+    plain.grid.mu = Range::single(1.0);
+    let csv = export::to_csv(&sweep::run(&plain, &Hooks::default()).unwrap());
+    assert_eq!(csv.lines().next(), Some(export::CSV_HEADER));
+}
+
+#[test]
+fn mu_sweep_is_identical_for_any_thread_count_and_round_trips() {
+    let mut setup = validation_mu_setup();
+    setup.grid.v = Range::new(30.0, 50.0, 2);
+    let run = |threads| {
+        let hooks = Hooks {
+            threads: Some(threads),
+            ..Hooks::default()
+        };
+        sweep::run(&setup, &hooks).unwrap()
+    };
+    let one = run(1);
+    assert_eq!(export::to_csv(&one), export::to_csv(&run(2)));
+    assert_eq!(export::to_csv(&one), export::to_csv(&run(3)));
+    let json = export::to_json(&one);
+    let back = export::from_json(&json).unwrap();
+    assert_eq!(back.grid.mu, one.grid.mu);
+    assert!(back
+        .runs
+        .iter()
+        .zip(&one.runs)
+        .all(|(a, b)| a.target.mu == b.target.mu));
+    // gggv sweep --config gggv.json: the same setup, the same CSV.
+    let again = Setup::from_text(&json, "gggv.json", None, None).unwrap();
+    assert_eq!(again, setup);
+    assert_eq!(
+        export::to_csv(&sweep::run(&again, &Hooks::default()).unwrap()),
+        export::to_csv(&one)
+    );
+}
+
+/// The planner exports hold one μ: a μ sweep is refused with a message naming grid.mu.
+#[test]
+fn exports_refuse_a_mu_sweep() {
+    let result = sweep::run(&validation_mu_setup(), &Hooks::default()).unwrap();
+    for f in export::Format::ALL {
+        let e = f.build(&result).unwrap_err().to_string();
+        assert!(e.contains("grid.mu") && e.contains("--mu"), "{f}: {e}");
+    }
+}
+
+/// MF52 at v = 40, g̃ = 9.81, a_x = 0, 4 ms: the peak a_y rises with μ = λ on all wheels.
+#[test]
+fn mf52_lateral_limit_rises_with_mu() {
+    let mut setup = Setup::from_text("{}", "test", Some("ocd-mf52"), None).unwrap();
+    setup.maneuver.dt_s = 0.004;
+    setup.grid.v = Range::single(40.0);
+    setup.grid.gz = Range::single(9.81);
+    setup.grid.ax = Range::single(0.0);
+    setup.grid.mu = Range::new(0.6, 1.0, 3);
+    let result = sweep::run(&setup, &Hooks::default()).unwrap();
+    let ay: Vec<f64> = result
+        .runs
+        .iter()
+        .map(|r| {
+            assert!(r.status.is_feasible(), "{r:?}");
+            r.ay_corr_mps2.unwrap()
+        })
+        .collect();
+    eprintln!("MF52 a_y,max at μ 0.6, 0.8, 1.0: {ay:?}");
+    assert!(ay[0] < ay[1] && ay[1] < ay[2], "{ay:?}");
+    // μ = 1 is the model as parametrised: the reference's 12.668517 (a_y cosβ).
+    assert!((result.runs[2].ay_vf_mps2.unwrap() / 12.668517 - 1.0).abs() < 1e-6);
+    assert!(ay[0] < 0.8 * ay[2], "{ay:?}");
+}
