@@ -474,3 +474,180 @@ fn bad_ocd_parameter_files_and_sets_are_refused_naming_the_key() {
         &["/nonexistent/car.json"],
     );
 }
+
+#[test]
+fn mu_sweep_adds_a_mu_column_and_the_default_header_stays() {
+    let out = temp_dir("mu");
+    assert_ok(&gggv(&[
+        "sweep",
+        "--model",
+        "validation",
+        "--v",
+        "40",
+        "--gz",
+        "9.81",
+        "--ax",
+        "0",
+        "--mu",
+        "0.6:1.0:3",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let csv = read(&out.join("gggv.csv"));
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(
+        lines[0],
+        "gz_mps2,mu,v_mps,ax_mps2,ay_max_mps2,ay_body_mps2,beta_rad,kappa_mps2_per_rad,status,steps,simulated_s"
+    );
+    assert_eq!(lines.len(), 4);
+    // a_y,max = √((20 μ)² − 2²) at a_x = 0.
+    for (line, mu) in lines[1..].iter().zip([0.6f64, 0.8, 1.0]) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f[1].parse::<f64>().unwrap(), mu, "{line}");
+        let ay: f64 = f[4].parse().unwrap();
+        assert!(
+            (ay - ((20.0 * mu).powf(2.0) - 4.0).sqrt()).abs() < 1e-9,
+            "{line}"
+        );
+    }
+    let json = read(&out.join("gggv.json"));
+    assert!(json.contains("\"mu\": 0.6"), "JSON carries μ");
+    // Without --mu the header is the one of every earlier version, byte for byte.
+    let plain = temp_dir("mu-plain");
+    assert_ok(&gggv(&[
+        "sweep",
+        "--model",
+        "validation",
+        "--v",
+        "40",
+        "--gz",
+        "9.81",
+        "--ax",
+        "0",
+        "--out",
+        plain.to_str().unwrap(),
+    ]));
+    assert_eq!(read(&plain.join("gggv.csv")).lines().next(), Some(HEADER));
+    assert!(read(&plain.join("gggv.json")).contains("\"mu\": 1.0"));
+}
+
+#[test]
+fn adaptive_sweep_is_reproduced_byte_for_byte_from_its_json() {
+    let (a, b) = (temp_dir("adapt-a"), temp_dir("adapt-b"));
+    let o = gggv(&[
+        "sweep",
+        "--model",
+        "validation",
+        "--v",
+        "40",
+        "--gz",
+        "9.81",
+        "--ax",
+        "-30:20:9",
+        "--ax-adaptive",
+        "0.5",
+        "--mu",
+        "0.8:1:2",
+        "--out",
+        a.to_str().unwrap(),
+    ]);
+    assert_ok(&o);
+    let csv = read(&a.join("gggv.csv"));
+    // Two slices (μ 0.8 and 1), each sorted by a_x, more rows than the coarse 2 × 10.
+    assert!(csv.lines().count() > 21, "{csv}");
+    let json = a.join("gggv.json");
+    assert!(read(&json).contains("\"ax_adaptive_tol_mps2\": 0.5"));
+    assert_ok(&gggv(&[
+        "sweep",
+        "--config",
+        json.to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+    ]));
+    assert_eq!(csv, read(&b.join("gggv.csv")));
+    // The planner exports hold one μ: refused with the setting and the way out.
+    let o = gggv(&[
+        "export",
+        json.to_str().unwrap(),
+        "--format",
+        "reference",
+        "--out",
+        temp_dir("adapt-x").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("grid.mu") || stderr.contains("ax_adaptive"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn bad_mu_and_tolerances_are_refused_naming_the_flag() {
+    let out = temp_dir("bad-mu");
+    let o = out.to_str().unwrap();
+    let base = [
+        "sweep",
+        "--model",
+        "validation",
+        "--v",
+        "40",
+        "--gz",
+        "9.81",
+    ];
+    let with = |extra: &[&str]| -> Vec<String> {
+        base.iter()
+            .chain(extra)
+            .chain(&["--out", o])
+            .map(|s| s.to_string())
+            .collect()
+    };
+    for (extra, words) in [
+        (vec!["--mu", "0:1:3"], vec!["--mu", "0:1:3", "> 0"]),
+        (vec!["--mu", "-1"], vec!["--mu", "-1", "> 0"]),
+        (vec!["--mu", "nan"], vec!["--mu", "nan", "number"]),
+        (
+            vec!["--mu", "1:0.5:3"],
+            vec!["--mu", "1:0.5:3", "greater than max"],
+        ),
+        (
+            vec!["--ax-adaptive", "-1"],
+            vec!["--ax-adaptive", "-1", "> 0"],
+        ),
+        (
+            vec!["--ax-adaptive", "0"],
+            vec!["--ax-adaptive", "0", "> 0"],
+        ),
+        (
+            vec!["--ax-adaptive", "NaN"],
+            vec!["--ax-adaptive", "NaN", "finite"],
+        ),
+        (
+            vec!["--ax-adaptive", "x"],
+            vec!["--ax-adaptive", "x", "number"],
+        ),
+        (
+            vec!["--set", "grid.ax_adaptive_tol_mps2=-2"],
+            vec!["grid.ax_adaptive_tol_mps2", "-2", ">= 0"],
+        ),
+    ] {
+        let args = with(&extra);
+        let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        let words: Vec<&str> = words.to_vec();
+        assert_refused(&args, &words);
+    }
+    assert_refused(
+        &[
+            "run",
+            "--model",
+            "validation",
+            "--v",
+            "40",
+            "--mu",
+            "0",
+            "--out",
+            o,
+        ],
+        &["mu", "0", "> 0"],
+    );
+}

@@ -290,10 +290,10 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
         }
     }
     if let Some(text) = &a.ax_adaptive {
-        let tol = parse_number("--ax-adaptive", text)?;
-        if tol <= 0.0 {
+        let tol = text.trim().parse::<f64>().unwrap_or(f64::NAN);
+        if !(tol.is_finite() && tol > 0.0) {
             return Err(format!(
-                "invalid --ax-adaptive = {text}: the tolerance must be a number > 0 m/s² \
+                "invalid --ax-adaptive = {text}: the tolerance must be a finite number > 0 m/s² \
                  (leave the flag out for the plain a_x grid)"
             ));
         }
