@@ -740,6 +740,42 @@ mod tests {
     }
 
     #[test]
+    fn mu_and_the_adaptive_tolerance_read_from_toml_and_round_trip() {
+        let text = "[grid]\nmu = \"0.6:1:3\"\nax_adaptive_tol_mps2 = 0.25\n";
+        let s = Setup::from_text(text, "t.toml", None, None).unwrap();
+        assert_eq!(s.grid.mu, Range::new(0.6, 1.0, 3));
+        assert_eq!(s.grid.ax_adaptive_tol_mps2, 0.25);
+        let g = s.grid.values().unwrap();
+        assert_eq!(g.len(), 2 * 3 * 3 * 51);
+        // Grid order g̃, μ, v, a_x.
+        let t = g.target(51 * 3);
+        assert_eq!(
+            (t.gz_mps2, t.mu, t.v_mps, t.ax_mps2),
+            (10.0, 0.8, 30.0, -30.0)
+        );
+        let text = serde_json::to_string(&s).unwrap();
+        assert_eq!(Setup::from_text(&text, "x.json", None, None).unwrap(), s);
+        // An older setup without them: μ = 1, no refinement.
+        let old = Setup::from_text("[grid]\nv = \"40\"\n", "t.toml", None, None).unwrap();
+        assert_eq!(old.grid.mu, Range::single(1.0));
+        assert_eq!(old.grid.ax_adaptive_tol_mps2, 0.0);
+        for (bad, field) in [
+            ("[grid]\nmu = \"0:1:3\"\n", "grid.mu"),
+            ("[grid]\nmu = -1.0\n", "grid.mu"),
+            (
+                "[grid]\nax_adaptive_tol_mps2 = -0.5\n",
+                "grid.ax_adaptive_tol_mps2",
+            ),
+        ] {
+            let e = Setup::from_text(bad, "t.toml", None, None)
+                .and_then(|s| s.validate())
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(field), "{bad}: {e}");
+        }
+    }
+
+    #[test]
     fn a_setup_round_trips_through_json() {
         let s = Setup::default();
         let text = serde_json::to_string(&s).unwrap();
