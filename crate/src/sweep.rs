@@ -41,7 +41,8 @@ pub type ResultFn<'a> = &'a (dyn Fn(usize, &RunResult) + Sync);
 pub struct Hooks<'a> {
     /// Called after each run with (runs done, total), from whichever thread ran it.
     pub progress: Option<ProgressFn<'a>>,
-    /// Called after each run with its grid index and result (for streaming to a page).
+    /// Called after each run with its grid index and result (for streaming to a page); the
+    /// probes of an adaptive refinement follow with indices from the cube's size on.
     pub on_result: Option<ResultFn<'a>>,
     /// Set to `true` to stop the sweep; it then returns [`Error::Cancelled`].
     pub cancel: Option<&'a AtomicBool>,

@@ -12,7 +12,10 @@
 //!   - [`reference`](mod@reference): the layout of the paper's reference implementation.
 //!
 //! Every writer builds its bytes in memory first, so a refused grid writes nothing, and the
-//! same sweep always gives the same bytes.
+//! same sweep always gives the same bytes. tumrt, ggv-csv and mlts read each (g̃, v) slice's
+//! feasible points, so they take an adaptive sweep (`--ax-adaptive`) as well as a cube; the
+//! reference layout needs the cube. All four describe one road surface and refuse a sweep
+//! over several friction scales μ.
 
 mod gggv;
 pub mod ggv;
