@@ -318,7 +318,13 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
         )
         .expect("a valid template"),
     );
-    let progress = |done: usize, _total: usize| bar.set_position(done as u64);
+    // An adaptive refinement adds runs round by round: the bar grows with them.
+    let progress = |done: usize, total: usize| {
+        if total as u64 > bar.length().unwrap_or(0) {
+            bar.set_length(total as u64);
+        }
+        bar.set_position(done as u64);
+    };
     let cancel = AtomicBool::new(false);
     let hooks = Hooks {
         progress: Some(&progress),
