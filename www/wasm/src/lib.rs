@@ -260,3 +260,27 @@ impl SweepJob {
 }
 
 pub use records::SingleRun;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn checked(grid: &str) -> serde_json::Value {
+        let json = format!("{{\"grid\": {grid}}}");
+        serde_json::from_str(&check_setup(&json)).unwrap()
+    }
+
+    /// The page runs cubes with one μ: a single μ ≠ 1 is fine, a μ sweep or an adaptive a_x
+    /// grid is refused at its field with the CLI flag that does it.
+    #[test]
+    fn the_page_takes_one_mu_and_no_adaptive_refinement() {
+        assert_eq!(checked("{\"mu\": \"0.8\"}")["ok"], true);
+        let c = checked("{\"mu\": \"0.6:1:3\"}");
+        assert_eq!(c["ok"], false);
+        assert_eq!(c["field"], "grid.mu");
+        assert!(c["message"].as_str().unwrap().contains("--mu"));
+        let c = checked("{\"ax_adaptive_tol_mps2\": 0.5}");
+        assert_eq!(c["field"], "grid.ax_adaptive_tol_mps2");
+        assert!(c["message"].as_str().unwrap().contains("--ax-adaptive"));
+    }
+}
