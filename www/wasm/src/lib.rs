@@ -30,6 +30,33 @@ fn parse_setup(json: &str) -> Result<Setup, gggv::Error> {
     Setup::from_text(json, "the page's settings", None, None)
 }
 
+/// What the page can show: its charts and index arithmetic are for a cube with one μ.
+fn page_limits(setup: &Setup) -> Result<(), gggv::Error> {
+    if setup.grid.mu.count > 1 {
+        return Err(gggv::Error::invalid(
+            "grid.mu",
+            setup.grid.mu,
+            "the page runs one friction scale μ at a time (a single value > 0); sweep \
+             several with gggv sweep --mu",
+        ));
+    }
+    if setup.grid.ax_adaptive_tol_mps2 != 0.0 {
+        return Err(gggv::Error::invalid(
+            "grid.ax_adaptive_tol_mps2",
+            setup.grid.ax_adaptive_tol_mps2,
+            "the page runs the a_x grid as given (0); refine adaptively with gggv sweep \
+             --ax-adaptive",
+        ));
+    }
+    Ok(())
+}
+
+/// Checks a setup against the page's limits and prepares its sweep.
+fn prepare(setup: &Setup) -> Result<Prepared, gggv::Error> {
+    page_limits(setup)?;
+    Prepared::new(setup)
+}
+
 /// Whether this module was built with the thread pool.
 #[wasm_bindgen(js_name = hasThreads)]
 pub fn has_threads() -> bool {
@@ -80,7 +107,7 @@ struct Checked {
 /// Checks a setup (JSON). Returns `{ok, field, message, runs}` as JSON; never throws.
 #[wasm_bindgen(js_name = checkSetup)]
 pub fn check_setup(json: &str) -> String {
-    let checked = match parse_setup(json).and_then(|s| Prepared::new(&s)) {
+    let checked = match parse_setup(json).and_then(|s| prepare(&s)) {
         Ok(p) => Checked {
             ok: true,
             field: None,
@@ -151,7 +178,7 @@ impl SweepJob {
     #[wasm_bindgen(constructor)]
     pub fn new(setup_json: &str) -> Result<SweepJob, JsError> {
         let setup = parse_setup(setup_json).map_err(js_error)?;
-        let prepared = Prepared::new(&setup).map_err(js_error)?;
+        let prepared = prepare(&setup).map_err(js_error)?;
         let runs = vec![None; prepared.len()];
         Ok(SweepJob {
             shared: std::sync::Arc::new(Shared {
@@ -337,3 +364,27 @@ impl SweepJob {
 }
 
 pub use records::SingleRun;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn checked(grid: &str) -> serde_json::Value {
+        let json = format!("{{\"grid\": {grid}}}");
+        serde_json::from_str(&check_setup(&json)).unwrap()
+    }
+
+    /// The page runs cubes with one μ: a single μ ≠ 1 is fine, a μ sweep or an adaptive a_x
+    /// grid is refused at its field with the CLI flag that does it.
+    #[test]
+    fn the_page_takes_one_mu_and_no_adaptive_refinement() {
+        assert_eq!(checked("{\"mu\": \"0.8\"}")["ok"], true);
+        let c = checked("{\"mu\": \"0.6:1:3\"}");
+        assert_eq!(c["ok"], false);
+        assert_eq!(c["field"], "grid.mu");
+        assert!(c["message"].as_str().unwrap().contains("--mu"));
+        let c = checked("{\"ax_adaptive_tol_mps2\": 0.5}");
+        assert_eq!(c["field"], "grid.ax_adaptive_tol_mps2");
+        assert!(c["message"].as_str().unwrap().contains("--ax-adaptive"));
+    }
+}
