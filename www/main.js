@@ -309,14 +309,19 @@ function progress() {
 
 // ---------------------------------------------------------------- charts
 
+// While a sweep runs, the charts are redrawn at most every 300 ms: drawing takes the main
+// thread's CPU, which on a small machine the worker threads need.
 let drawPending = false;
+let lastDraw = 0;
 function scheduleDraw() {
   if (drawPending) return;
   drawPending = true;
-  requestAnimationFrame(() => {
+  const wait = app.running ? Math.max(0, lastDraw + 300 - performance.now()) : 0;
+  setTimeout(() => requestAnimationFrame(() => {
     drawPending = false;
+    lastDraw = performance.now();
     drawAll();
-  });
+  }), wait);
 }
 
 function fillSelects() {

@@ -327,8 +327,11 @@ impl Prepared {
     pub fn run_range(&self, range: std::ops::Range<usize>, hooks: &Hooks) -> Vec<RunResult> {
         let done = AtomicUsize::new(range.start);
         let total = self.len();
-        range
+        let start = range.start;
+        let mut out: Vec<(usize, RunResult)> = self
+            .schedule(range)
             .into_par_iter()
+            .with_max_len(1)
             .map(|index| {
                 let result = self.run_one(index, None, hooks.cancel);
                 if let Some(f) = hooks.on_result {
@@ -338,9 +341,31 @@ impl Prepared {
                 if let Some(f) = hooks.progress {
                     f(n, total);
                 }
-                result
+                (index, result)
             })
-            .collect()
+            .collect();
+        // Back into grid order: every run is independent, so the order they ran in does not
+        // change a bit of the result.
+        out.sort_unstable_by_key(|&(i, _)| i);
+        debug_assert!(out.iter().enumerate().all(|(k, &(i, _))| i == start + k));
+        out.into_iter().map(|(_, r)| r).collect()
+    }
+
+    /// The indices of `range` in the order to start them: the runs expected to take longest
+    /// first (small |a_x| at high speed has the largest a_y and so the longest ramp), so the
+    /// last runs a thread picks up are short ones and the threads finish together. One run
+    /// per task (`with_max_len(1)`) lets rayon's work stealing balance the rest.
+    pub fn schedule(&self, range: std::ops::Range<usize>) -> Vec<usize> {
+        let mut order: Vec<usize> = range.collect();
+        order.sort_by(|&a, &b| {
+            let (ta, tb) = (self.grid.target(a), self.grid.target(b));
+            ta.ax_mps2
+                .abs()
+                .total_cmp(&tb.ax_mps2.abs())
+                .then(tb.v_mps.total_cmp(&ta.v_mps))
+                .then(a.cmp(&b))
+        });
+        order
     }
 
     /// The adaptive refinement of the module docs over the cube's results `runs` (in grid

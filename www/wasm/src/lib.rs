@@ -210,7 +210,8 @@ impl SweepJob {
         use std::sync::atomic::Ordering;
         let shared = self.shared.clone();
         rayon::spawn(move || {
-            (0..shared.prepared.len()).into_par_iter().for_each(|i| {
+            let order = shared.prepared.schedule(0..shared.prepared.len());
+            order.into_par_iter().with_max_len(1).for_each(|i| {
                 if shared.cancel.load(Ordering::Relaxed) {
                     return;
                 }
