@@ -116,6 +116,19 @@ pub(crate) fn series_color(i: usize) -> RGBColor {
     COLORS[i % COLORS.len()]
 }
 
+/// A drawable axis range: `lo..hi` when it has width, ±1 around a single value, 0..1 for no
+/// data at all (an empty slice while the sweep runs). Plotters must never see an infinite
+/// range: it would look for tick marks forever.
+pub(crate) fn finite_range(lo: f64, hi: f64) -> (f64, f64) {
+    if lo.is_finite() && hi.is_finite() && hi > lo {
+        (lo, hi)
+    } else if lo.is_finite() {
+        (lo - 1.0, lo + 1.0)
+    } else {
+        (0.0, 1.0)
+    }
+}
+
 /// Margin added around a data range so markers are not cut.
 pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
     let (lo, hi) = if lo.is_finite() && hi.is_finite() && hi > lo {
@@ -288,4 +301,21 @@ pub fn svg_time_series(
     height: u32,
 ) -> Result<String, JsError> {
     to_svg(width, height, |a| timeseries::draw(a, columns, phase))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An empty slice (no run finished yet) must still give a finite axis: plotters looks for
+    /// tick marks forever on an infinite range, which froze the page mid-sweep.
+    #[test]
+    fn axis_ranges_are_always_finite() {
+        let empty = (f64::INFINITY, f64::NEG_INFINITY);
+        assert_eq!(finite_range(empty.0, empty.1), (0.0, 1.0));
+        assert_eq!(finite_range(40.0, 40.0), (39.0, 41.0));
+        assert_eq!(finite_range(30.0, 50.0), (30.0, 50.0));
+        let (lo, hi) = padded(empty.0, empty.1);
+        assert!(lo.is_finite() && hi.is_finite() && hi > lo);
+    }
 }

@@ -3,7 +3,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{draw_error, draw_legend, series_color, DrawResult, RunPoint, SurfaceOptions};
+use super::{
+    draw_error, draw_legend, finite_range, series_color, DrawResult, RunPoint, SurfaceOptions,
+};
 
 pub(crate) fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
@@ -27,12 +29,8 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
             (lo.min(r.v), hi.max(r.v))
         });
-    let (ax0, ax1) = if ax1 > ax0 { (ax0, ax1) } else { (-1.0, 1.0) };
-    let (v0, v1) = if v1 > v0 {
-        (v0, v1)
-    } else {
-        (v0 - 1.0, v0 + 1.0)
-    };
+    let (ax0, ax1) = finite_range(ax0, ax1);
+    let (v0, v1) = finite_range(v0, v1);
     let mut chart = ChartBuilder::on(&root)
         .caption(
             format!("g-g-g-v envelope at g̃ = {} m/s² (drag to rotate)", o.gz),

@@ -3,7 +3,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{draw_error, padded, DrawResult, Mapping};
+use super::{draw_error, finite_range, padded, DrawResult, Mapping};
 
 /// Shading of each phase code (settle, step test, step return, wait, ramp, stopped).
 const PHASE_COLORS: [RGBColor; 6] = [
@@ -66,7 +66,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
         let (y0, y1) = if hi > lo {
             padded(lo, hi)
         } else {
-            (lo - 1.0, lo + 1.0)
+            finite_range(lo, hi)
         };
         let last = k + 1 == PANELS.len();
         let mut chart = ChartBuilder::on(panel)
