@@ -142,3 +142,23 @@ pub fn from_json(text: &str) -> Result<SweepResult, String> {
     }
     serde_path_to_error::deserialize(value).map_err(|e| format!("{}: {}", e.path(), e.inner()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::setup::{Range, Setup};
+
+    /// `gggv.json` reads back to the same f64 everywhere (serde_json's float_roundtrip), so an
+    /// export made from a saved result equals one made from the live result.
+    #[test]
+    fn json_reads_back_bit_for_bit() {
+        let mut setup = Setup::default();
+        setup.grid.v = Range::single(40.0);
+        setup.grid.gz = Range::single(9.81);
+        setup.grid.ax = Range::new(-30.0, 20.0, 50);
+        let result = crate::sweep::run(&setup, &crate::sweep::Hooks::default()).unwrap();
+        let back = from_json(&to_json(&result)).unwrap();
+        assert_eq!(back, result);
+        assert_eq!(to_csv(&back), to_csv(&result));
+    }
+}

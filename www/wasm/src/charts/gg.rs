@@ -4,7 +4,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    draw_error, draw_legend, padded, series_color, DrawResult, GgOptions, Mapping, RunPoint,
+    draw_error, draw_legend, extent, padded, series_color, DrawResult, GgOptions, Mapping, RunPoint,
 };
 
 fn same(a: f64, b: f64) -> bool {
@@ -23,12 +23,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .filter(|r| r.feasible())
         .map(|r| r.ay)
         .fold(o.circle.map_or(1.0, |c| c[0]), f64::max);
-    let (ax_lo, ax_hi) = slice
-        .iter()
-        .map(|r| r.ax)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), a| {
-            (lo.min(a), hi.max(a))
-        });
+    let (ax_lo, ax_hi) = extent(slice.iter().map(|r| r.ax));
     let (x0, x1) = padded(-ay_max, ay_max);
     let (y0, y1) = padded(ax_lo, ax_hi);
 

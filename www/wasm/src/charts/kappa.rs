@@ -4,7 +4,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    draw_error, draw_legend, padded, parse_records, series_color, DrawResult, KappaOptions, Mapping,
+    draw_error, draw_legend, extent, padded, parse_records, series_color, DrawResult, KappaOptions,
+    Mapping,
 };
 
 pub(crate) fn draw<DB: DrawingBackend>(
@@ -18,16 +19,8 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .iter()
         .filter(|r| (r.gz - o.gz).abs() < 1e-9 && r.kappa.is_finite())
         .collect();
-    let (ax0, ax1) = slice
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
-            (lo.min(r.ax), hi.max(r.ax))
-        });
-    let (k0, k1) = slice
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
-            (lo.min(r.kappa), hi.max(r.kappa))
-        });
+    let (ax0, ax1) = extent(slice.iter().map(|r| r.ax));
+    let (k0, k1) = extent(slice.iter().map(|r| r.kappa));
     let (x0, x1) = padded(ax0, ax1);
     let (y0, y1) = padded(k0.min(0.0), k1);
     let mut chart = ChartBuilder::on(&root)

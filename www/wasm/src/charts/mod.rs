@@ -129,6 +129,15 @@ pub(crate) fn finite_range(lo: f64, hi: f64) -> (f64, f64) {
     }
 }
 
+/// (min, max) of `values`; (+∞, −∞) when there are none.
+pub(crate) fn extent(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    values
+        .into_iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        })
+}
+
 /// Margin added around a data range so markers are not cut.
 pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
     let (lo, hi) = if lo.is_finite() && hi.is_finite() && hi > lo {

@@ -4,7 +4,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    draw_error, draw_legend, finite_range, series_color, DrawResult, RunPoint, SurfaceOptions,
+    draw_error, draw_legend, extent, finite_range, series_color, DrawResult, RunPoint,
+    SurfaceOptions,
 };
 
 pub(crate) fn draw<DB: DrawingBackend>(
@@ -19,16 +20,8 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .filter(|r| r.feasible())
         .map(|r| r.ay)
         .fold(1.0, f64::max);
-    let (ax0, ax1) = slice
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
-            (lo.min(r.ax), hi.max(r.ax))
-        });
-    let (v0, v1) = slice
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
-            (lo.min(r.v), hi.max(r.v))
-        });
+    let (ax0, ax1) = extent(slice.iter().map(|r| r.ax));
+    let (v0, v1) = extent(slice.iter().map(|r| r.v));
     let (ax0, ax1) = finite_range(ax0, ax1);
     let (v0, v1) = finite_range(v0, v1);
     let mut chart = ChartBuilder::on(&root)

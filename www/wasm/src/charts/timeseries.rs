@@ -3,7 +3,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{draw_error, finite_range, padded, DrawResult, Mapping};
+use super::{draw_error, extent, finite_range, padded, DrawResult, Mapping};
 
 /// Shading of each phase code (settle, step test, step return, wait, ramp, stopped).
 const PHASE_COLORS: [RGBColor; 6] = [
@@ -58,11 +58,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
     let mut mapping = Mapping::default();
     for (k, (panel, &(col, label))) in panels.iter().zip(PANELS.iter()).enumerate() {
         let y = column(col);
-        let (lo, hi) = y
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-                (lo.min(v), hi.max(v))
-            });
+        let (lo, hi) = extent(y.iter().copied());
         let (y0, y1) = if hi > lo {
             padded(lo, hi)
         } else {
