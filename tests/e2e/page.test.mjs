@@ -160,6 +160,27 @@ test('planner exports from the page are the CLI\'s bytes', async () => {
   }
 });
 
+test('a double-track sweep in the page gives the CLI\'s bytes, with threads and without', async () => {
+  const cli = cliCsv(['--model', 'ocd-mf52', '--v', '30:50:2', '--gz', '9.81', '--ax', '-9:7:3']);
+  for (const base of [`${isolated}/index.html`, `${plain}/index.html?threads=0`]) {
+    const b = await browser();
+    try {
+      const page = await open(b.ctx, base);
+      await page.selectOption('#model', 'ocd-mf52');
+      for (const [id, v] of [['grid.v.min', '30'], ['grid.v.max', '50'], ['grid.v.count', '2'], ['grid.gz.min', '9.81'], ['grid.gz.max', '9.81'], ['grid.gz.count', '1'], ['grid.ax.min', '-9'], ['grid.ax.max', '7'], ['grid.ax.count', '3']]) {
+        await page.fill(`[id="f-${id}"]`, v);
+      }
+      await page.click('#run');
+      await waitState(page, ['running', 'done']);
+      await waitState(page, ['done']);
+      assert.equal(await download(page, 'download-csv'), cli, base);
+      assert.deepEqual(b.errors, []);
+    } finally {
+      await b.close();
+    }
+  }
+});
+
 test('the single-threaded fallback gives the same bytes', async () => {
   const b = await browser();
   try {
