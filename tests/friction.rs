@@ -125,3 +125,45 @@ fn mf52_lateral_limit_rises_with_mu() {
     assert!((result.runs[2].ay_vf_mps2.unwrap() / 12.668517 - 1.0).abs() < 1e-6);
     assert!(ay[0] < 0.8 * ay[2], "{ay:?}");
 }
+
+/// μ on one axle (`grid.mu_axles`), MF52 at v = 40, g̃ = 9.81, a_x = 0, 4 ms, μ = 0.8: this
+/// car is front-limited, so less front grip keeps it understeering at about the limit of
+/// μ on both axles, while less rear grip makes it oversteer.
+#[test]
+fn mu_on_one_axle_changes_the_balance() {
+    use gggv::model::FrictionAxles;
+    let limit = |axles: FrictionAxles| {
+        let mut setup = Setup::from_text("{}", "test", Some("ocd-mf52"), None).unwrap();
+        setup.maneuver.dt_s = 0.004;
+        setup.grid.v = Range::single(40.0);
+        setup.grid.gz = Range::single(9.81);
+        setup.grid.ax = Range::single(0.0);
+        setup.grid.mu = Range::single(0.8);
+        setup.grid.mu_axles = axles;
+        let r = sweep::run(&setup, &Hooks::default()).unwrap().runs[0];
+        (r.status, r.ay_corr_mps2.unwrap())
+    };
+    let (both_status, both) = limit(FrictionAxles::Both);
+    let (front_status, front) = limit(FrictionAxles::Front);
+    let (rear_status, rear) = limit(FrictionAxles::Rear);
+    eprintln!("μ 0.8 on both {both} ({both_status:?}), front {front} ({front_status:?}), rear {rear} ({rear_status:?})");
+    assert_eq!(both_status, Status::Understeer);
+    assert_eq!(front_status, Status::Understeer);
+    assert_eq!(rear_status, Status::Oversteer);
+    // The front axle sets the limit: scaling it alone gives μ-on-both's limit within 0.1 %.
+    assert!((front / both - 1.0).abs() < 1e-3, "{front} vs {both}");
+    // With the rear saturating first the open-loop-stable limit is lower still than the
+    // front-limited one of μ on both axles.
+    assert!(rear < both, "{rear} vs {both}");
+}
+
+/// The validation model has one force circle: μ on one axle is refused at its field.
+#[test]
+fn validation_refuses_mu_on_one_axle() {
+    let mut setup = validation_mu_setup();
+    setup.grid.mu_axles = gggv::model::FrictionAxles::Rear;
+    let e = sweep::run(&setup, &Hooks::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("grid.mu_axles") && e.contains("both"), "{e}");
+}

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::maneuver::{DriveSettings, ManeuverSettings, Procedure};
 use crate::model::ocd::BUILTIN_NAMES as OCD_BUILTINS;
-use crate::model::{OcdParams, ValidationParams};
+use crate::model::{FrictionAxles, OcdParams, ValidationParams};
 use crate::num::linspace;
 
 /// Largest grid a sweep accepts (runs).
@@ -204,6 +204,10 @@ pub struct Grid {
     /// Friction scale μ [–] (> 0): the model's grip times μ (the validation model's a_max,
     /// the double-track model's λ on all four wheels). Default the single value 1.
     pub mu: Range,
+    /// The tires μ applies to on the double-track model: `both` axles (the default),
+    /// `front` or `rear` (the other axle keeps λ = 1). The validation model has one force
+    /// limit, so it takes `both` only.
+    pub mu_axles: FrictionAxles,
     /// Speed [m/s].
     pub v: Range,
     /// Longitudinal acceleration a_x [m/s²]; with `ax_adaptive_tol_mps2` > 0 the coarse
@@ -225,6 +229,7 @@ impl Default for Grid {
         Self {
             gz: Range::new(10.0, 12.0, 2),
             mu: Range::single(1.0),
+            mu_axles: FrictionAxles::Both,
             v: Range::new(30.0, 50.0, 3),
             ax: Range::new(-30.0, 20.0, 50),
             insert_zero_ax: true,
@@ -449,7 +454,17 @@ impl Setup {
     /// Checks everything; the error names the first bad field.
     pub fn validate(&self) -> Result<()> {
         match self.model_kind()? {
-            ModelKind::Validation => self.validation.validate()?,
+            ModelKind::Validation => {
+                self.validation.validate()?;
+                if self.grid.mu_axles != FrictionAxles::Both {
+                    return Err(Error::invalid(
+                        "grid.mu_axles",
+                        format!("{:?}", self.grid.mu_axles).to_lowercase(),
+                        "the validation model has one force circle, so μ scales it whole: use \
+                         \"both\" (per-axle μ needs a double-track model)",
+                    ));
+                }
+            }
             ModelKind::Ocd => self.ocd_params()?.validate()?,
         }
         self.grid.validate()?;

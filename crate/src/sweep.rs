@@ -176,7 +176,11 @@ impl PreparedModel {
             ModelKind::Validation => {
                 PreparedModel::Validation(PointMassValidation::new(setup.validation)?)
             }
-            ModelKind::Ocd => PreparedModel::Ocd(OcdModel::new(&setup.ocd_params()?)?),
+            ModelKind::Ocd => {
+                let mut model = OcdModel::new(&setup.ocd_params()?)?;
+                model.set_friction_axles(setup.grid.mu_axles);
+                PreparedModel::Ocd(model)
+            }
         })
     }
 
@@ -375,102 +379,50 @@ impl Prepared {
     /// indices from the cube's size on, in the order they were started; `hooks.progress` a
     /// total that grows with every round.
     pub fn refine(&self, runs: Vec<RunResult>, hooks: &Hooks) -> Vec<RunResult> {
-        let tol = self.setup.grid.ax_adaptive_tol_mps2;
-        if tol <= 0.0 || runs.len() != self.len() {
+        let Some(mut refinement) = Refinement::new(self, runs.clone()) else {
             return runs;
-        }
-        let n_ax = self.grid.ax.len();
-        let mut slices: Vec<Vec<RunResult>> = runs.chunks(n_ax).map(|c| c.to_vec()).collect();
+        };
         let mut next_index = self.len();
         let cancelled = || hooks.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
-
-        // 1. Both ends of every slice's feasible a_x range, bisected to TOL.
-        for _ in 0..ADAPTIVE_MAX_BISECTIONS {
-            let mut requests = Vec::new();
-            for (s, runs) in slices.iter().enumerate() {
-                let feasible = |r: &RunResult| r.status.is_feasible();
-                let (Some(first), Some(last)) = (
-                    runs.iter().position(feasible),
-                    runs.iter().rposition(feasible),
-                ) else {
-                    continue;
-                };
-                let ax = |i: usize| runs[i].target.ax_mps2;
-                if first > 0 && ax(first) - ax(first - 1) >= tol {
-                    requests.push((s, 0.5 * (ax(first - 1) + ax(first))));
-                }
-                if last + 1 < runs.len() && ax(last + 1) - ax(last) >= tol {
-                    requests.push((s, 0.5 * (ax(last) + ax(last + 1))));
-                }
-            }
-            if requests.is_empty() || cancelled() {
+        loop {
+            let targets = refinement.round();
+            if targets.is_empty() || cancelled() {
                 break;
             }
-            let results = self.run_probes(&requests, &mut next_index, hooks);
-            for ((s, _), r) in requests.iter().zip(results) {
-                insert_sorted(&mut slices[*s], r);
-            }
+            let results = self.run_probes(&targets, &mut next_index, hooks);
+            refinement.accept(results);
         }
-
-        // 2. Chords: (slice, a_x below, a_x above, depth) of the intervals to split.
-        let mut intervals: Vec<(usize, f64, f64, usize)> = Vec::new();
-        for (s, runs) in slices.iter().enumerate() {
-            for w in runs.windows(2) {
-                if envelope_point(&w[0]).is_some() && envelope_point(&w[1]).is_some() {
-                    intervals.push((s, w[0].target.ax_mps2, w[1].target.ax_mps2, 1));
-                }
-            }
-        }
-        while !intervals.is_empty() && !cancelled() {
-            let requests: Vec<(usize, f64)> = intervals
-                .iter()
-                .map(|&(s, lo, hi, _)| (s, 0.5 * (lo + hi)))
-                .collect();
-            let results = self.run_probes(&requests, &mut next_index, hooks);
-            let mut next = Vec::new();
-            for (&(s, lo, hi, depth), r) in intervals.iter().zip(results) {
-                let mid = r.target.ax_mps2;
-                let deviation = {
-                    let runs = &slices[s];
-                    let at = |ax: f64| {
-                        runs.binary_search_by(|x| x.target.ax_mps2.total_cmp(&ax))
-                            .ok()
-                            .and_then(|i| envelope_point(&runs[i]))
-                    };
-                    match (at(lo), envelope_point(&r), at(hi)) {
-                        (Some(a), Some(p), Some(b)) => Some(chord_distance(a, p, b)),
-                        _ => None,
-                    }
-                };
-                insert_sorted(&mut slices[s], r);
-                if deviation.is_some_and(|d| d > tol) && depth < ADAPTIVE_MAX_DEPTH {
-                    next.push((s, lo, mid, depth + 1));
-                    next.push((s, mid, hi, depth + 1));
-                }
-            }
-            intervals = next;
-        }
-        slices.concat()
+        refinement.into_runs()
     }
 
-    /// Runs the probes (slice, a_x) in parallel; results in the order of `requests`.
+    /// Runs one adaptive probe (a target off the cube), marked as such.
+    pub fn run_probe(
+        &self,
+        target: &Target,
+        record: Option<&mut TimeSeries>,
+        cancel: Option<&AtomicBool>,
+    ) -> RunResult {
+        let mut result = self.model.run(&self.setup, target, record, cancel);
+        result.adaptive = true;
+        result
+    }
+
+    /// Runs the probes in parallel; results in the order of `targets`.
     fn run_probes(
         &self,
-        requests: &[(usize, f64)],
+        targets: &[Target],
         next_index: &mut usize,
         hooks: &Hooks,
     ) -> Vec<RunResult> {
         let first = *next_index;
-        *next_index += requests.len();
+        *next_index += targets.len();
         let total = *next_index;
         let done = AtomicUsize::new(first);
-        requests
+        targets
             .par_iter()
             .enumerate()
-            .map(|(k, &(s, ax))| {
-                let target = self.grid.slice_target(s, ax);
-                let mut result = self.model.run(&self.setup, &target, None, hooks.cancel);
-                result.adaptive = true;
+            .map(|(k, target)| {
+                let result = self.run_probe(target, None, hooks.cancel);
                 if let Some(f) = hooks.on_result {
                     f(first + k, &result);
                 }
@@ -490,6 +442,155 @@ impl Prepared {
             grid: self.grid,
             runs,
         }
+    }
+}
+
+/// The adaptive refinement of the module docs as a sequence of rounds, for a caller that
+/// runs the probes itself ([`Prepared::refine`] on rayon's pool, the page in batches): ask
+/// for a round's targets with [`Refinement::round`], run them in any order, hand the results
+/// back in the order of the targets with [`Refinement::accept`], repeat until a round is
+/// empty, then take every run with [`Refinement::into_runs`].
+#[derive(Clone, Debug)]
+pub struct Refinement {
+    tol: f64,
+    grid: GridValues,
+    /// Every slice's runs so far, sorted by a_x.
+    slices: Vec<Vec<RunResult>>,
+    stage: Stage,
+    /// The slice of each target of the round asked for (and, for chords, its interval).
+    asked: Vec<(usize, f64, f64, usize)>,
+}
+
+#[derive(Clone, Debug)]
+enum Stage {
+    /// Bisecting both ends; the number of rounds so far.
+    Ends(usize),
+    /// Chords: (slice, a_x below, a_x above, depth) of the intervals to split next.
+    Chords(Vec<(usize, f64, f64, usize)>),
+}
+
+impl Refinement {
+    /// Starts refining the cube's results `runs` (grid order); `None` when the setup asks for
+    /// no refinement or `runs` is not the whole cube.
+    pub fn new(prepared: &Prepared, runs: Vec<RunResult>) -> Option<Self> {
+        let tol = prepared.setup.grid.ax_adaptive_tol_mps2;
+        if tol <= 0.0 || runs.len() != prepared.len() {
+            return None;
+        }
+        let n_ax = prepared.grid.ax.len();
+        Some(Self {
+            tol,
+            grid: prepared.grid.clone(),
+            slices: runs.chunks(n_ax).map(|c| c.to_vec()).collect(),
+            stage: Stage::Ends(0),
+            asked: Vec::new(),
+        })
+    }
+
+    /// The targets of the next round; empty when the refinement is complete.
+    pub fn round(&mut self) -> Vec<Target> {
+        debug_assert!(self.asked.is_empty(), "accept the last round first");
+        if let Stage::Ends(done) = self.stage {
+            let ends = if done < ADAPTIVE_MAX_BISECTIONS {
+                self.end_probes()
+            } else {
+                Vec::new()
+            };
+            if !ends.is_empty() {
+                self.asked = ends;
+                return self.asked_targets();
+            }
+            self.stage = Stage::Chords(self.first_chords());
+        }
+        if let Stage::Chords(intervals) = &mut self.stage {
+            self.asked = std::mem::take(intervals);
+        }
+        self.asked_targets()
+    }
+
+    /// Takes the results of the last round, in the order of its targets.
+    pub fn accept(&mut self, results: Vec<RunResult>) {
+        assert_eq!(results.len(), self.asked.len(), "one result per target");
+        let asked = std::mem::take(&mut self.asked);
+        match &mut self.stage {
+            Stage::Ends(done) => {
+                *done += 1;
+                for (&(s, ..), r) in asked.iter().zip(results) {
+                    insert_sorted(&mut self.slices[s], r);
+                }
+            }
+            Stage::Chords(next) => {
+                for (&(s, lo, hi, depth), r) in asked.iter().zip(results) {
+                    let mid = r.target.ax_mps2;
+                    let runs = &self.slices[s];
+                    let at = |ax: f64| {
+                        runs.binary_search_by(|x| x.target.ax_mps2.total_cmp(&ax))
+                            .ok()
+                            .and_then(|i| envelope_point(&runs[i]))
+                    };
+                    let deviation = match (at(lo), envelope_point(&r), at(hi)) {
+                        (Some(a), Some(p), Some(b)) => Some(chord_distance(a, p, b)),
+                        _ => None,
+                    };
+                    insert_sorted(&mut self.slices[s], r);
+                    if deviation.is_some_and(|d| d > self.tol) && depth < ADAPTIVE_MAX_DEPTH {
+                        next.push((s, lo, mid, depth + 1));
+                        next.push((s, mid, hi, depth + 1));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Every run, probes included, slice after slice, sorted by a_x within a slice.
+    pub fn into_runs(self) -> Vec<RunResult> {
+        self.slices.concat()
+    }
+
+    /// 1. The midpoints of the brackets around both ends of every slice's feasible range
+    ///    that are still wider than TOL (as (slice, a_x, a_x, 0)).
+    fn end_probes(&self) -> Vec<(usize, f64, f64, usize)> {
+        let mut requests = Vec::new();
+        for (s, runs) in self.slices.iter().enumerate() {
+            let feasible = |r: &RunResult| r.status.is_feasible();
+            let (Some(first), Some(last)) = (
+                runs.iter().position(feasible),
+                runs.iter().rposition(feasible),
+            ) else {
+                continue;
+            };
+            let ax = |i: usize| runs[i].target.ax_mps2;
+            if first > 0 && ax(first) - ax(first - 1) >= self.tol {
+                let mid = 0.5 * (ax(first - 1) + ax(first));
+                requests.push((s, mid, mid, 0));
+            }
+            if last + 1 < runs.len() && ax(last + 1) - ax(last) >= self.tol {
+                let mid = 0.5 * (ax(last) + ax(last + 1));
+                requests.push((s, mid, mid, 0));
+            }
+        }
+        requests
+    }
+
+    /// 2. Every interval between two neighbouring envelope points, at depth 1.
+    fn first_chords(&self) -> Vec<(usize, f64, f64, usize)> {
+        let mut intervals = Vec::new();
+        for (s, runs) in self.slices.iter().enumerate() {
+            for w in runs.windows(2) {
+                if envelope_point(&w[0]).is_some() && envelope_point(&w[1]).is_some() {
+                    intervals.push((s, w[0].target.ax_mps2, w[1].target.ax_mps2, 1));
+                }
+            }
+        }
+        intervals
+    }
+
+    /// The targets of `asked`: the a_x midpoint of each interval in its slice.
+    fn asked_targets(&self) -> Vec<Target> {
+        self.asked
+            .iter()
+            .map(|&(s, lo, hi, _)| self.grid.slice_target(s, 0.5 * (lo + hi)))
+            .collect()
     }
 }
 

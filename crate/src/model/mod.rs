@@ -13,6 +13,49 @@ pub use validation::{PointMassValidation, ValidationParams};
 /// Wheel order used everywhere: front-left, front-right, rear-left, rear-right.
 pub const WHEELS: [&str; 4] = ["FL", "FR", "RL", "RR"];
 
+/// The tires a friction scale μ applies to (`grid.mu_axles`); the others keep λ = 1.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FrictionAxles {
+    /// All four tires (the default).
+    #[default]
+    Both,
+    /// The front tires only.
+    Front,
+    /// The rear tires only.
+    Rear,
+}
+
+impl FrictionAxles {
+    /// The names `--mu-axles` and the setup accept.
+    pub const NAMES: [&'static str; 3] = ["both", "front", "rear"];
+
+    /// The friction scale of each wheel (FL, FR, RL, RR) for an axle scale μ.
+    pub fn wheel_scales(self, mu: f64) -> [f64; 4] {
+        match self {
+            FrictionAxles::Both => [mu; 4],
+            FrictionAxles::Front => [mu, mu, 1.0, 1.0],
+            FrictionAxles::Rear => [1.0, 1.0, mu, mu],
+        }
+    }
+}
+
+impl std::str::FromStr for FrictionAxles {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "both" => Ok(FrictionAxles::Both),
+            "front" => Ok(FrictionAxles::Front),
+            "rear" => Ok(FrictionAxles::Rear),
+            _ => Err(format!(
+                "unknown axles {s:?}: one of {}",
+                FrictionAxles::NAMES.join(", ")
+            )),
+        }
+    }
+}
+
 /// What the driver commands during one step (held constant over the step).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Inputs {

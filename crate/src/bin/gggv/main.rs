@@ -72,6 +72,10 @@ struct Common {
     /// Share of brake torque on the front axle (brake balance) [0..1].
     #[arg(long, value_name = "SHARE", allow_hyphen_values = true)]
     brake_balance: Option<String>,
+    /// The tires the friction scale μ (--mu) applies to on a double-track model: both
+    /// axles (default), front or rear (the other axle keeps its grip).
+    #[arg(long, value_name = "AXLES", value_parser = ["both", "front", "rear"])]
+    mu_axles: Option<String>,
     /// Output directory (created if missing).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
@@ -93,8 +97,8 @@ struct SweepArgs {
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     ax: Option<String>,
     /// Friction scales μ [–] (> 0; 1 = the model as parametrised) as min:max:count, or one
-    /// value: the validation model's a_max, the double-track model's λ on all four wheels.
-    /// Default 1. With it, gggv.csv gets a mu column after gz_mps2.
+    /// value: the validation model's a_max, the double-track model's λ on all four wheels
+    /// (or one axle, --mu-axles). Default 1. With it, gggv.csv gets a mu column after gz_mps2.
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     mu: Option<String>,
     /// Do not insert a_x = 0 into the a_x values.
@@ -238,6 +242,9 @@ fn load_setup(c: &Common) -> Result<Setup, String> {
     }
     if let Some(dt) = &c.dt {
         setup.maneuver.dt_s = parse_number("--dt", dt)?;
+    }
+    if let Some(axles) = &c.mu_axles {
+        setup.grid.mu_axles = axles.parse()?;
     }
     if !c.sets.is_empty() {
         setup = setup.with_overrides(&c.sets).map_err(err)?;

@@ -42,7 +42,7 @@ use aero::AeroModelParams;
 use tire::TireParams;
 
 use crate::error::{Error, Result};
-use crate::model::{InitialState, Inputs, Outputs, VehicleModel};
+use crate::model::{FrictionAxles, InitialState, Inputs, Outputs, VehicleModel};
 
 /// The composed OCD model with its tire/aero combination chosen at construction.
 #[derive(Clone, Debug)]
@@ -152,6 +152,16 @@ impl OcdModel {
         dispatch!(self, m => m.external())
     }
 
+    /// The tires a friction scale μ applies to.
+    pub fn friction_axles(&self) -> FrictionAxles {
+        dispatch!(self, m => m.friction_axles())
+    }
+
+    /// Chooses the tires a friction scale μ applies to (the others keep λ = 1).
+    pub fn set_friction_axles(&mut self, axles: FrictionAxles) {
+        dispatch!(self, m => m.set_friction_axles(axles))
+    }
+
     /// Sets every external influence (force, torque, wind, λ); `set_inputs` later
     /// overwrites only the force's x and z.
     pub fn set_external(&mut self, ext: &ExternalInfluences) {
@@ -220,10 +230,11 @@ impl VehicleModel for OcdModel {
         dispatch!(self, m => m.reset(initial))
     }
 
-    /// μ becomes λ (`lambda_mue`) on all four wheels; the other external influences stay.
+    /// μ becomes λ (`lambda_mue`) on the tires of [`OcdModel::friction_axles`] (all four by
+    /// default), 1 on the others; the other external influences stay.
     fn set_friction_scale(&mut self, mu: f64) {
         let mut ext = *self.external();
-        ext.lambda_mue = [mu; 4];
+        ext.lambda_mue = self.friction_axles().wheel_scales(mu);
         self.set_external(&ext);
     }
 

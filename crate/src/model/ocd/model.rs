@@ -10,6 +10,7 @@ use super::state::{State, DELTA, OMEGA, VX};
 use super::steering::Pt1Steering;
 use super::tire::TireModel;
 use crate::integrate::dormand_prince_step;
+use crate::model::FrictionAxles;
 use crate::model::{InitialState, Inputs, Outputs};
 
 /// What the stage-6 evaluation reports (spec §1.5, §4.11).
@@ -39,6 +40,8 @@ pub struct Ocd<T: TireModel, A: AeroModel> {
     steering_request_rad: f64,
     wheel_torque_nm: [f64; 4],
     external: ExternalInfluences,
+    /// The tires a friction scale μ applies to.
+    friction_axles: FrictionAxles,
     report: Report,
 }
 
@@ -55,6 +58,7 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
             steering_request_rad: 0.0,
             wheel_torque_nm: [0.0; 4],
             external: ExternalInfluences::default(),
+            friction_axles: FrictionAxles::Both,
             report: Report::default(),
         };
         model.reset_to_params();
@@ -79,6 +83,16 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
     /// The external influences in use.
     pub fn external(&self) -> &ExternalInfluences {
         &self.external
+    }
+
+    /// The tires [`crate::model::VehicleModel::set_friction_scale`] scales.
+    pub fn friction_axles(&self) -> FrictionAxles {
+        self.friction_axles
+    }
+
+    /// Chooses the tires a friction scale μ applies to (the others keep λ = 1).
+    pub fn set_friction_axles(&mut self, axles: FrictionAxles) {
+        self.friction_axles = axles;
     }
 
     /// Sets every external influence (force, torque, wind, λ). `set_inputs` later overwrites
