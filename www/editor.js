@@ -13,8 +13,9 @@ export const FIELDS = {
   'grid.v': ['Speed v', 'm/s'],
   'grid.ax': ['Longitudinal acceleration a_x', 'm/s²'],
   'grid.insert_zero_ax': ['Insert a_x = 0 when missing', ''],
-  'grid.mu': ['Friction scale μ (one value on the page)', '–'],
-  'grid.ax_adaptive_tol_mps2': ['Adaptive a_x tolerance (CLI only; 0 here)', 'm/s²'],
+  'grid.mu': ['Friction scale μ (several are overlaid)', '–'],
+  'grid.mu_axles': ['μ applies to', ''],
+  'grid.ax_adaptive_tol_mps2': ['Adaptive a_x refinement, tolerance', 'm/s²'],
   'drive.rear_drive_share': ['Rear share of drive torque (cDiff)', '0–1'],
   'drive.brake_front_share': ['Front share of brake torque (brake balance)', '0–1'],
   'maneuver.procedure': ['Preset', ''],
@@ -101,6 +102,7 @@ export class Editor {
       if (group === 'validation' && setup.model !== 'validation') continue;
       const box = group === 'maneuver' ? el('details', { class: 'group advanced' }, el('summary', {}, title)) : el('fieldset', { class: 'group' }, el('legend', {}, title));
       for (const [key, value] of Object.entries(setup[group])) {
+        if (group === 'grid' && key === 'mu_axles' && setup.model === 'validation') continue; // one force circle
         box.append(this.field(`${group}.${key}`, value, defaults[group]?.[key]));
       }
       this.form.append(box);
@@ -120,6 +122,29 @@ export class Editor {
       sel.value = value;
       sel.addEventListener('change', () => this.set(path, sel.value));
       inputs.append(sel);
+    } else if (path === 'grid.mu_axles') {
+      const sel = el('select', { id });
+      for (const [v, t] of [['both', 'all four tires'], ['front', 'the front tires'], ['rear', 'the rear tires']]) sel.append(el('option', { value: v }, t));
+      sel.value = value;
+      sel.addEventListener('change', () => this.set(path, sel.value));
+      inputs.append(sel);
+    } else if (path === 'grid.ax_adaptive_tol_mps2') {
+      // A switch and its tolerance: off is 0 (the a_x values as given).
+      const box = el('input', { id: `${id}.on`, type: 'checkbox', 'aria-label': 'refine a_x adaptively' });
+      const input = el('input', { id, type: 'text', inputmode: 'decimal', value: fmt(value > 0 ? value : 0.5), 'aria-label': `${label}` });
+      box.checked = value > 0;
+      input.disabled = !box.checked;
+      const apply = () => {
+        input.disabled = !box.checked;
+        if (box.checked) this.setNumber(path, input, false);
+        else {
+          this.parseErrors.delete(path);
+          this.set(path, 0);
+        }
+      };
+      box.addEventListener('change', apply);
+      input.addEventListener('input', apply);
+      inputs.append(el('label', { class: 'switch' }, box, ' refine'), input);
     } else if (path === 'maneuver.procedure') {
       const sel = el('select', { id });
       for (const p of ['gggv', 'reference']) sel.append(el('option', { value: p }, p === 'gggv' ? 'gggv (accurate, fast)' : 'reference (paper\u2019s constants)'));

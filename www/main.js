@@ -10,14 +10,14 @@ import { OcdEditor } from './ocd-editor.js';
 import { PHASES, STATUS, STOP_REASONS, nearest, toData, wireDownloads } from './charts.js';
 
 const $ = (id) => document.getElementById(id);
-const STRIDE = 10; // values per run record (gggv-web RECORD_STRIDE)
+let STRIDE = 0; // values per run record: gz, v, ax, status, ay_corr, ay_body, beta, kappa, steps, sim_s, mu
 
 const app = {
   setup: null, // the current, valid setup
   defaults: null,
-  view: { gz_index: 0, v_index: 0, overlay_speeds: false },
+  view: { gz_index: 0, v_index: 0, overlay_speeds: false, mu_index: 0, overlay_mu: false },
   records: new Float64Array(0),
-  grid: null, // {gz, v, ax} of the records
+  grid: null, // {gz, mu, v, ax} of the sweep (ax: the coarse start of an adaptive one)
   recordsSetup: null, // the setup the records belong to
   sweepId: 0,
   running: false,
@@ -108,15 +108,19 @@ function onWorkerMessage(e) {
       app.grid = m.grid;
       app.records = new Float64Array(m.runs * STRIDE).fill(NaN);
       app.total = m.runs;
+      app.cube = m.runs;
+      app.rounds = 0;
       fillSelects();
       break;
-    case 'batch':
-      app.records.set(m.records, m.start * STRIDE);
-      app.done += m.records.length / STRIDE;
-      progress();
-      scheduleDraw();
-      break;
-    case 'records': // index, then the record, for each run finished on the pool
+    case 'records': // the run index, then its record, for each run finished
+      app.total = m.total;
+      app.rounds = m.rounds;
+      if (m.total * STRIDE > app.records.length) {
+        // An adaptive round started: room for its probes (runs are numbered as started).
+        const grown = new Float64Array(Math.max(m.total * STRIDE, 2 * app.records.length)).fill(NaN);
+        grown.set(app.records);
+        app.records = grown;
+      }
       for (let k = 0; k < m.records.length; k += STRIDE + 1) {
         app.records.set(m.records.subarray(k + 1, k + 1 + STRIDE), m.records[k] * STRIDE);
       }
@@ -280,7 +284,8 @@ function finish(m) {
   link('download-csv', m.csv, 'text/csv');
   link('download-json', m.json, 'application/json');
   const s = JSON.parse(m.json).summary;
-  $('summary').textContent = `${s.runs} runs: ${s.understeer + s.oversteer} feasible (${s.understeer} understeer, ${s.oversteer} oversteer), ${s.infeasible} infeasible, ${s.failed} failed · computed in ${(m.computeMs / 1000).toFixed(2)} s in the worker`;
+  const probes = s.runs > app.cube ? ` (${s.runs - app.cube} of them adaptive a_x probes)` : '';
+  $('summary').textContent = `${s.runs} runs${probes}: ${s.understeer + s.oversteer} feasible (${s.understeer} understeer, ${s.oversteer} oversteer), ${s.infeasible} infeasible, ${s.failed} failed · computed in ${(m.computeMs / 1000).toFixed(2)} s in the worker`;
   $('summary').dataset.computeMs = m.computeMs;
   buttons();
   progress();
@@ -300,10 +305,13 @@ function progress() {
   bar.value = app.done;
   const elapsed = (performance.now() - app.started) / 1000;
   const left = app.done > 0 && app.running ? (elapsed * (total - app.done)) / app.done : 0;
+  // An adaptive sweep's total grows with every round, so it gets no time estimate.
+  const refining = app.rounds > 0 ? ` (${app.cube} on the grid, ${total - app.cube} adaptive probes in ${app.rounds} rounds)` : '';
+  const estimate = app.recordsSetup?.grid.ax_adaptive_tol_mps2 > 0 ? '' : ` · ~${left.toFixed(1)} s left`;
   $('progress-text').textContent = app.running
-    ? `${app.done} / ${total} runs · ${elapsed.toFixed(1)} s elapsed · ~${left.toFixed(1)} s left`
+    ? `${app.done} / ${total} runs${refining} · ${elapsed.toFixed(1)} s elapsed${estimate}`
     : total
-      ? `${app.done} / ${total} runs`
+      ? `${app.done} / ${total} runs${refining}`
       : '';
 }
 
@@ -331,7 +339,22 @@ function fillSelects() {
   };
   fill($('select-gz'), app.grid.gz, 'm/s²', app.view.gz_index);
   fill($('select-v'), app.grid.v, 'm/s', app.view.v_index);
+  fill($('select-mu'), app.grid.mu, '', app.view.mu_index);
   $('overlay').checked = app.view.overlay_speeds;
+  $('overlay-mu').checked = app.view.overlay_mu;
+  // The μ controls only matter for a sweep of several μ.
+  $('mu-controls').hidden = app.grid.mu.length < 2;
+}
+
+/** The μ values shown: all of them overlaid, or the selected one. */
+function shownMus() {
+  return app.grid.mu.length > 1 && $('overlay-mu').checked ? app.grid.mu : [app.grid.mu[Number($('select-mu').value) || 0]];
+}
+
+/** The μ of the κ and 3-D charts: the selected one, or none (every run) for a sweep at μ = 1. */
+function chartMu() {
+  const mu = app.grid.mu[Number($('select-mu').value) || 0];
+  return app.grid.mu.length > 1 || mu !== 1 ? mu : null;
 }
 
 function ggOptions() {
@@ -339,29 +362,40 @@ function ggOptions() {
   const speeds = $('overlay').checked ? app.grid.v : [app.grid.v[Number($('select-v').value) || 0]];
   const s = app.recordsSetup;
   const circle = s.model === 'validation' ? [s.validation.a_max_mps2, s.validation.drag_mps2] : null;
-  return { gz, speeds, circle };
+  return { gz, speeds, mus: shownMus(), circle };
 }
 
 function drawAll() {
   if (!app.grid) return;
   try {
-    const gg = ggOptions();
-    app.mappings.gg = JSON.parse(W.drawGg($('chart-gg'), app.records, JSON.stringify(gg)));
-    app.mappings.kappa = JSON.parse(W.drawKappa($('chart-kappa'), app.records, JSON.stringify({ gz: gg.gz, highlight: app.highlight })));
-    W.drawSurface($('chart-3d'), app.records, JSON.stringify({ gz: gg.gz, yaw: app.yaw, pitch: app.pitch }));
+    // Each canvas keeps the options it was drawn with (for the end-to-end tests).
+    const draw = (fn, id, options) => {
+      const json = JSON.stringify(options);
+      $(id).dataset.options = json;
+      return fn($(id), app.records, json);
+    };
+    app.mappings.gg = JSON.parse(draw(W.drawGg, 'chart-gg', ggOptions()));
+    app.mappings.kappa = JSON.parse(draw(W.drawKappa, 'chart-kappa', kappaOptions()));
+    draw(W.drawSurface, 'chart-3d', surfaceOptions());
   } catch (e) {
     message(`cannot draw: ${e.message}`);
   }
 }
 
+const kappaOptions = () => ({ gz: ggOptions().gz, mu: chartMu(), highlight: app.highlight });
+const surfaceOptions = () => ({ gz: ggOptions().gz, mu: chartMu(), yaw: app.yaw, pitch: app.pitch });
+
 const rec = (i, k) => app.records[i * STRIDE + k];
 
-function sliceIndices(allSpeeds) {
+/** The finished runs the g-g chart shows (`forKappa`: those of the κ chart, every speed). */
+function sliceIndices(forKappa) {
   const gz = app.grid.gz[Number($('select-gz').value) || 0];
-  const speeds = allSpeeds || $('overlay').checked ? app.grid.v : [app.grid.v[Number($('select-v').value) || 0]];
+  const speeds = forKappa || $('overlay').checked ? app.grid.v : [app.grid.v[Number($('select-v').value) || 0]];
+  const mu = chartMu();
+  const mus = forKappa ? (mu === null ? app.grid.mu : [mu]) : shownMus();
   const out = [];
   for (let i = 0; i < app.records.length / STRIDE; i++) {
-    if (Number.isFinite(rec(i, 3)) && rec(i, 0) === gz && speeds.includes(rec(i, 1))) out.push(i);
+    if (Number.isFinite(rec(i, 3)) && rec(i, 0) === gz && speeds.includes(rec(i, 1)) && mus.includes(rec(i, 10))) out.push(i);
   }
   return out;
 }
@@ -370,7 +404,9 @@ function describe(i) {
   const status = STATUS[rec(i, 3)];
   const ay = rec(i, 4);
   const k = rec(i, 7);
-  return `v = ${rec(i, 1)} m/s, g̃ = ${rec(i, 0)} m/s², a_x = ${rec(i, 2).toFixed(3)} m/s²: ${status}` +
+  const mu = app.grid.mu.length > 1 || rec(i, 10) !== 1 ? `, μ = ${rec(i, 10)}` : '';
+  const probe = i >= app.cube ? ' (adaptive probe)' : '';
+  return `v = ${rec(i, 1)} m/s, g̃ = ${rec(i, 0)} m/s²${mu}, a_x = ${rec(i, 2).toFixed(3)} m/s²${probe}: ${status}` +
     (Number.isFinite(ay) ? `, a_y,max = ${ay.toFixed(4)} m/s²` : '') +
     (Number.isFinite(k) ? `, κ = ${k.toFixed(2)} m/s²/rad` : '') +
     `, ${rec(i, 8)} steps`;
@@ -424,9 +460,15 @@ function wireCharts() {
   });
   c3.addEventListener('pointerup', () => (drag = null));
 
-  for (const id of ['select-gz', 'select-v', 'overlay']) {
+  for (const id of ['select-gz', 'select-v', 'overlay', 'select-mu', 'overlay-mu']) {
     $(id).addEventListener('change', () => {
-      app.view = { gz_index: Number($('select-gz').value) || 0, v_index: Number($('select-v').value) || 0, overlay_speeds: $('overlay').checked };
+      app.view = {
+        gz_index: Number($('select-gz').value) || 0,
+        v_index: Number($('select-v').value) || 0,
+        overlay_speeds: $('overlay').checked,
+        mu_index: Number($('select-mu').value) || 0,
+        overlay_mu: $('overlay-mu').checked,
+      };
       updateHash();
       drawAll();
     });
@@ -434,8 +476,8 @@ function wireCharts() {
 
   const svgOf = (fn, extra) => () => fn(app.records, JSON.stringify(extra()), 900, 680);
   wireDownloads($('card-gg'), gg, 'gggv-slice', svgOf(W.svgGg, ggOptions));
-  wireDownloads($('card-kappa'), kc, 'gggv-kappa', svgOf(W.svgKappa, () => ({ gz: ggOptions().gz, highlight: app.highlight })));
-  wireDownloads($('card-3d'), c3, 'gggv-3d', svgOf(W.svgSurface, () => ({ gz: ggOptions().gz, yaw: app.yaw, pitch: app.pitch })));
+  wireDownloads($('card-kappa'), kc, 'gggv-kappa', svgOf(W.svgKappa, kappaOptions));
+  wireDownloads($('card-3d'), c3, 'gggv-3d', svgOf(W.svgSurface, surfaceOptions));
   wireDownloads($('card-run'), $('chart-run'), 'gggv-run', () => W.svgTimeSeries(app.single.flat, app.single.phase, 900, 900));
 }
 
@@ -478,7 +520,8 @@ function showSingle(m) {
   const r = m.result;
   const t = r.target;
   $('card-run').hidden = false;
-  $('run-title').textContent = `One run: v = ${t.v_mps} m/s, g̃ = ${t.gz_mps2} m/s², a_x = ${t.ax_mps2} m/s² → ${r.status}` +
+  const mu = app.grid.mu.length > 1 || t.mu !== 1 ? `, μ = ${t.mu}` : '';
+  $('run-title').textContent = `One run: v = ${t.v_mps} m/s, g̃ = ${t.gz_mps2} m/s²${mu}, a_x = ${t.ax_mps2} m/s² → ${r.status}` +
     (r.ay_corr_mps2 != null ? `, a_y,max = ${r.ay_corr_mps2.toFixed(4)} m/s²` : '') +
     (r.kappa_mps2_per_rad != null ? `, κ = ${r.kappa_mps2_per_rad.toFixed(2)} m/s²/rad` : '');
   try {
@@ -505,6 +548,7 @@ function showSingle(m) {
 
 async function main() {
   await init();
+  STRIDE = W.recordStride();
   const titles = {
     validation: 'validation model (analytic circle)',
     'ocd-mf52': 'double-track race car, MF 5.2 tires',

@@ -4,7 +4,7 @@
 // Messages in:  {type: 'init', mode: 'threads'|'single', threads}   {type: 'bench', id, setups}
 //               {type: 'sweep', id, setup}   {type: 'cancel', id}   {type: 'single', id, index}
 // Messages out: {type: 'ready', mode, threads}   {type: 'started', id, runs, grid}
-//               {type: 'batch', id, start, records}   {type: 'records', id, records (index first)}
+//               {type: 'records', id, records (run index first), total, rounds}
 //               {type: 'done', id, csv, json, computeMs}
 //               {type: 'cancelled', id, done}   {type: 'single', id, index, flat, phase, result}
 //               {type: 'bench', id, usPerStep: {model: µs}}   {type: 'error', id, message}
@@ -13,7 +13,7 @@
 let wasm = null;
 let job = null; // the last finished (or running) SweepJob, kept for single runs
 let threads = 1;
-const STRIDE = 10; // values per run record (gggv-web RECORD_STRIDE)
+let STRIDE = 0; // values per run record (gggv-web RECORD_STRIDE), once the module is loaded
 const cancelled = new Set();
 
 // Set before the first await, or the first message is lost.
@@ -47,6 +47,7 @@ async function init({ mode, threads: n }) {
   const url = mode === 'threads' ? './pkg-mt/gggv_web.js' : './pkg-st/gggv_web.js';
   wasm = await import(url);
   await wasm.default();
+  STRIDE = wasm.recordStride();
   if (mode === 'threads') {
     threads = n;
     await wasm.initThreadPool(n);
@@ -63,21 +64,23 @@ async function sweep({ id, setup }) {
   }
   const current = new wasm.SweepJob(setup);
   job = current;
-  const runs = current.len;
-  self.postMessage({ type: 'started', id, runs, grid: JSON.parse(current.gridJson()) });
+  self.postMessage({ type: 'started', id, runs: current.len, grid: JSON.parse(current.gridJson()) });
   const t0 = performance.now();
+  // Records posted: the run index, then its record. `total` grows with every adaptive round.
+  const post = (records) => {
+    if (records.length) self.postMessage({ type: 'records', id, records, total: current.len, rounds: current.rounds }, [records.buffer]);
+    return records.length / (STRIDE + 1);
+  };
+  let done = 0;
   if (threads > 1) {
-    // The whole grid on the pool at once (rayon balances long and short runs); results are
-    // collected every 40 ms.
+    // Every run on the pool at once (rayon balances long and short runs, round after
+    // round); results are collected every 40 ms.
     current.start();
-    let done = 0;
     for (;;) {
       await new Promise((resolve) => setTimeout(resolve, 40));
       if (cancelled.has(id)) current.cancel();
       const finished = current.isFinished();
-      const records = current.poll();
-      done += records.length / (STRIDE + 1);
-      if (records.length) self.postMessage({ type: 'records', id, records }, [records.buffer]);
+      done += post(current.poll());
       if (finished) break;
     }
     if (cancelled.delete(id)) {
@@ -89,21 +92,19 @@ async function sweep({ id, setup }) {
   }
   // One thread: batches of about 80 ms keep results streaming and cancel responsive.
   let batch = 1;
-  let start = 0;
   let computeMs = 0;
-  while (start < runs) {
+  while (!current.isDone()) {
     await tick(); // lets a 'cancel' message in
     if (cancelled.has(id)) {
       cancelled.delete(id);
-      self.postMessage({ type: 'cancelled', id, done: start });
+      self.postMessage({ type: 'cancelled', id, done });
       return;
     }
     const tb = performance.now();
-    const records = current.runBatch(start, batch);
+    const records = current.runBatch(batch);
     const ms = performance.now() - tb;
     computeMs += ms;
-    self.postMessage({ type: 'batch', id, start, records }, [records.buffer]);
-    start += batch;
+    done += post(records);
     batch = Math.max(1, Math.min(4096, Math.round((batch * 80) / Math.max(ms, 1))));
   }
   self.postMessage({ type: 'done', id, csv: current.csv(), json: current.json(), computeMs });
@@ -129,7 +130,7 @@ async function bench({ id, setups }) {
     let steps = 0;
     for (let k = 0; k < 5; k++) {
       const t0 = performance.now();
-      const rec = one.runBatch(0, 1);
+      const rec = one.benchRun(0);
       const ms = performance.now() - t0;
       steps = rec[8];
       best = Math.min(best, (ms * 1000) / rec[8]);

@@ -26,6 +26,10 @@ pub struct View {
     pub v_index: usize,
     /// Overlay every speed of the selected g̃.
     pub overlay_speeds: bool,
+    /// Index of the selected friction scale μ in the grid.
+    pub mu_index: usize,
+    /// Overlay every μ of the selected g̃ (and speed, or speeds).
+    pub overlay_mu: bool,
 }
 
 fn share_error(message: impl Into<String>) -> Error {
@@ -155,6 +159,8 @@ mod tests {
             gz_index: 1,
             v_index: 2,
             overlay_speeds: true,
+            mu_index: 1,
+            overlay_mu: true,
         };
         let link = encode(&s, &view).unwrap();
         assert_eq!(decode(&format!("#{link}")).unwrap(), (s, view));

@@ -340,3 +340,101 @@ test('clicking a point runs it alone and shows its phases', async () => {
     await b.close();
   }
 });
+
+/** Fills the grid fields: `ranges` maps a grid key to [min, max, count]. */
+async function fillGrid(page, ranges) {
+  for (const [key, [min, max, count]] of Object.entries(ranges)) {
+    await page.fill(`[id="f-grid.${key}.min"]`, String(min));
+    await page.fill(`[id="f-grid.${key}.max"]`, String(max));
+    await page.fill(`[id="f-grid.${key}.count"]`, String(count));
+  }
+}
+
+async function runToEnd(page) {
+  await page.click('#run');
+  await waitState(page, ['running', 'done']);
+  return waitState(page, ['done', 'error'], 120_000);
+}
+
+test('a μ sweep runs in the page with the CLI\'s bytes, overlays its slices and keeps the view in the link', async () => {
+  const b = await browser();
+  let link;
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    await fillGrid(page, { gz: [9.81, 9.81, 1], v: [40, 40, 1], ax: [-30, 20, 24], mu: [0.6, 1, 3] });
+    assert.equal(await runToEnd(page), 'done');
+    const csv = await download(page, 'download-csv');
+    assert.equal(csv, cliCsv(['--model', 'validation', '--v', '40', '--gz', '9.81', '--ax', '-30:20:24', '--mu', '0.6:1:3']));
+    assert.match(csv.split('\n')[0], /^gz_mps2,mu,v_mps,ax_mps2,/);
+    // The μ controls appear for a μ sweep; overlaying draws every μ's envelope and circle.
+    assert.equal(await page.isVisible('#select-mu'), true);
+    assert.deepEqual(await page.$$eval('#select-mu option', (o) => o.map((x) => x.textContent.trim())), ['0.6', '0.8', '1']);
+    await page.check('#overlay-mu');
+    const options = await page.evaluate(() => JSON.parse(document.getElementById('chart-gg').dataset.options ?? 'null'));
+    assert.deepEqual(options?.mus, [0.6, 0.8, 1]);
+    await page.locator('#card-gg').screenshot({ path: path.join(shots, 'mu-overlay-validation.png') });
+    // The κ chart follows the selected μ.
+    await page.selectOption('#select-mu', '0');
+    assert.equal(await page.evaluate(() => JSON.parse(document.getElementById('chart-kappa').dataset.options).mu), 0.6);
+    link = page.url();
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+  const b2 = await browser();
+  try {
+    const page = await open(b2.ctx, link);
+    assert.equal(await page.isChecked('#overlay-mu'), true);
+    assert.equal(await page.inputValue('#select-mu'), '0');
+    assert.deepEqual(b2.errors, []);
+  } finally {
+    await b2.close();
+  }
+});
+
+test('friction overlay on the double-track model: the peak a_y rises with μ (README picture)', async () => {
+  const args = ['--model', 'ocd-mf52', '--v', '40', '--gz', '9.81', '--ax', '-16:10:14', '--mu', '0.6:1:3'];
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    await page.selectOption('#model', 'ocd-mf52');
+    await fillGrid(page, { gz: [9.81, 9.81, 1], v: [40, 40, 1], ax: [-16, 10, 14], mu: [0.6, 1, 3] });
+    assert.equal(await runToEnd(page), 'done');
+    const csv = await download(page, 'download-csv');
+    assert.equal(csv, cliCsv(args));
+    const peak = {};
+    for (const line of csv.trim().split('\n').slice(1)) {
+      const [, mu, , , ay] = line.split(',');
+      if (ay !== '') peak[mu] = Math.max(peak[mu] ?? 0, Number(ay));
+    }
+    assert.ok(peak['0.6'] < peak['0.8'] && peak['0.8'] < peak['1'], JSON.stringify(peak));
+    await page.check('#overlay-mu');
+    await page.locator('#chart-gg').screenshot({ path: path.join(shots, 'friction-overlay-mf52.png') });
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
+test('adaptive a_x refinement in the page is the CLI\'s, with threads and without', async () => {
+  const cli = cliCsv(['--model', 'validation', '--v', '40', '--gz', '9.81', '--ax', '-30:20:9', '--ax-adaptive', '0.5']);
+  const rows = cli.trim().split('\n').length - 1;
+  for (const base of [`${isolated}/index.html`, `${plain}/index.html?threads=0`]) {
+    const b = await browser();
+    try {
+      const page = await open(b.ctx, base);
+      await fillGrid(page, { gz: [9.81, 9.81, 1], v: [40, 40, 1], ax: [-30, 20, 9] });
+      await page.check('[id="f-grid.ax_adaptive_tol_mps2.on"]');
+      await page.fill('[id="f-grid.ax_adaptive_tol_mps2"]', '0.5');
+      assert.equal(await runToEnd(page), 'done');
+      assert.equal(await download(page, 'download-csv'), cli, base);
+      const summary = await page.textContent('#summary');
+      assert.match(summary, new RegExp(`^${rows} runs \\(${rows - 10} of them adaptive a_x probes\\)`), summary);
+      assert.match(await page.textContent('#progress-text'), new RegExp(`${rows} / ${rows} runs \\(10 on the grid, ${rows - 10} adaptive probes in \\d+ rounds\\)`));
+      if (base.startsWith(isolated)) await page.locator('#card-gg').screenshot({ path: path.join(shots, 'adaptive.png') });
+      assert.deepEqual(b.errors, []);
+    } finally {
+      await b.close();
+    }
+  }
+});

@@ -10,10 +10,14 @@ mod records;
 
 use gggv::export;
 use gggv::maneuver::Procedure;
+use gggv::maneuver::{RunResult, Target, TimeSeries};
 use gggv::setup::{ModelKind, Setup};
 use gggv::share::{self, View};
-use gggv::sweep::{Hooks, Prepared};
+use gggv::sweep::{Prepared, Refinement};
 use serde::Serialize;
+use std::ops::Range;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
 use wasm_bindgen::prelude::*;
 
 pub use charts::*;
@@ -30,30 +34,8 @@ fn parse_setup(json: &str) -> Result<Setup, gggv::Error> {
     Setup::from_text(json, "the page's settings", None, None)
 }
 
-/// What the page can show: its charts and index arithmetic are for a cube with one μ.
-fn page_limits(setup: &Setup) -> Result<(), gggv::Error> {
-    if setup.grid.mu.count > 1 {
-        return Err(gggv::Error::invalid(
-            "grid.mu",
-            setup.grid.mu,
-            "the page runs one friction scale μ at a time (a single value > 0); sweep \
-             several with gggv sweep --mu",
-        ));
-    }
-    if setup.grid.ax_adaptive_tol_mps2 != 0.0 {
-        return Err(gggv::Error::invalid(
-            "grid.ax_adaptive_tol_mps2",
-            setup.grid.ax_adaptive_tol_mps2,
-            "the page runs the a_x grid as given (0); refine adaptively with gggv sweep \
-             --ax-adaptive",
-        ));
-    }
-    Ok(())
-}
-
-/// Checks a setup against the page's limits and prepares its sweep.
+/// Checks a setup and prepares its sweep.
 fn prepare(setup: &Setup) -> Result<Prepared, gggv::Error> {
-    page_limits(setup)?;
     Prepared::new(setup)
 }
 
@@ -146,29 +128,113 @@ pub fn decode_share(fragment: &str) -> Result<String, JsError> {
 /// A sweep in progress: run batch by batch (`runBatch`, any build), or, in the threaded
 /// build, all at once on the pool in the background (`start`, then `poll` for the runs that
 /// finished, `cancel`), so rayon balances the whole grid over its threads.
+///
+/// Runs are numbered in the order they are started: the cube's grid points first (run index
+/// = grid index), then, for an adaptive setup, the probes of each refinement round. The
+/// records carry their own (g̃, μ, v, a_x), so the page needs no grid arithmetic; the CSV and
+/// JSON keep the CLI's order (slice by slice, sorted by a_x).
 #[wasm_bindgen]
 pub struct SweepJob {
-    shared: std::sync::Arc<Shared>,
+    shared: Arc<Shared>,
 }
 
 /// What the worker's thread and the pool's threads share.
 struct Shared {
     prepared: Prepared,
-    runs: std::sync::Mutex<Vec<Option<gggv::maneuver::RunResult>>>,
-    /// Indices finished since the last `poll`.
-    fresh: std::sync::Mutex<Vec<usize>>,
-    cancel: std::sync::atomic::AtomicBool,
-    finished: std::sync::atomic::AtomicBool,
+    progress: Mutex<Progress>,
+    cancel: AtomicBool,
+    finished: AtomicBool,
+}
+
+/// The runs started so far and what comes next.
+struct Progress {
+    /// Every run started, by run index.
+    targets: Vec<Target>,
+    results: Vec<Option<RunResult>>,
+    /// Run indices finished since the last `poll`.
+    fresh: Vec<usize>,
+    /// The run indices of the current round (the cube, then one per refinement round).
+    round: Range<usize>,
+    /// The first run of `round` not yet handed out by `runBatch`.
+    next: usize,
+    /// The adaptive refinement, once the cube is done (adaptive setups only).
+    refinement: Option<Refinement>,
+    /// Refinement rounds started.
+    rounds: usize,
+    /// Every run in the CLI's order, once the sweep is complete.
+    complete: Option<Vec<RunResult>>,
+}
+
+impl Progress {
+    fn new(prepared: &Prepared) -> Self {
+        let n = prepared.len();
+        Progress {
+            targets: (0..n).map(|i| prepared.grid().target(i)).collect(),
+            results: vec![None; n],
+            fresh: Vec::new(),
+            round: 0..n,
+            next: 0,
+            refinement: None,
+            rounds: 0,
+            complete: None,
+        }
+    }
+
+    fn store(&mut self, index: usize, result: RunResult) {
+        self.results[index] = Some(result);
+        self.fresh.push(index);
+    }
+
+    /// Once every run of the round is in: starts the next refinement round, or completes.
+    fn advance(&mut self, prepared: &Prepared) {
+        let Some(results) = self.results[self.round.clone()]
+            .iter()
+            .cloned()
+            .collect::<Option<Vec<RunResult>>>()
+        else {
+            return;
+        };
+        let refinement = match self.refinement.as_mut() {
+            Some(r) => {
+                r.accept(results);
+                r
+            }
+            None => match Refinement::new(prepared, results.clone()) {
+                Some(r) => self.refinement.insert(r),
+                None => {
+                    self.complete = Some(results);
+                    return;
+                }
+            },
+        };
+        let targets = refinement.round();
+        if targets.is_empty() {
+            self.complete = self.refinement.take().map(Refinement::into_runs);
+            return;
+        }
+        let start = self.targets.len();
+        self.targets.extend(targets);
+        self.results.resize(self.targets.len(), None);
+        self.round = start..self.targets.len();
+        self.next = start;
+        self.rounds += 1;
+    }
 }
 
 impl Shared {
-    #[cfg(feature = "threads")]
-    fn store(&self, index: usize, r: gggv::maneuver::RunResult) {
-        self.runs.lock().unwrap_or_else(|e| e.into_inner())[index] = Some(r);
-        self.fresh
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .push(index);
+    fn lock(&self) -> MutexGuard<'_, Progress> {
+        self.progress.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Runs run `index` (a grid point or a probe), recording its time series when asked.
+    fn run(&self, index: usize, record: Option<&mut TimeSeries>) -> RunResult {
+        let cube = self.prepared.len();
+        if index < cube {
+            self.prepared.run_one(index, record, Some(&self.cancel))
+        } else {
+            let target = self.lock().targets[index];
+            self.prepared.run_probe(&target, record, Some(&self.cancel))
+        }
     }
 }
 
@@ -179,58 +245,86 @@ impl SweepJob {
     pub fn new(setup_json: &str) -> Result<SweepJob, JsError> {
         let setup = parse_setup(setup_json).map_err(js_error)?;
         let prepared = prepare(&setup).map_err(js_error)?;
-        let runs = vec![None; prepared.len()];
+        let progress = Mutex::new(Progress::new(&prepared));
         Ok(SweepJob {
-            shared: std::sync::Arc::new(Shared {
+            shared: Arc::new(Shared {
                 prepared,
-                runs: std::sync::Mutex::new(runs),
-                fresh: std::sync::Mutex::new(Vec::new()),
-                cancel: std::sync::atomic::AtomicBool::new(false),
-                finished: std::sync::atomic::AtomicBool::new(false),
+                progress,
+                cancel: AtomicBool::new(false),
+                finished: AtomicBool::new(false),
             }),
         })
     }
 
-    /// Number of runs.
+    /// Number of runs started so far (the cube, plus the probes of the refinement rounds
+    /// started; it grows while an adaptive sweep runs).
     #[wasm_bindgen(getter)]
     pub fn len(&self) -> usize {
+        self.shared.lock().targets.len()
+    }
+
+    /// Number of runs of the cube (the grid without adaptive probes).
+    #[wasm_bindgen(getter, js_name = cubeLen)]
+    pub fn cube_len(&self) -> usize {
         self.shared.prepared.len()
     }
 
-    /// Whether the grid is empty (never for a valid setup).
+    /// Adaptive refinement rounds started so far.
+    #[wasm_bindgen(getter)]
+    pub fn rounds(&self) -> usize {
+        self.shared.lock().rounds
+    }
+
+    /// Whether there is nothing to run (never, for a valid setup).
     #[wasm_bindgen(js_name = isEmpty)]
     pub fn is_empty(&self) -> bool {
         self.shared.prepared.is_empty()
     }
 
-    /// Starts every run on the thread pool and returns at once (threaded build only).
+    /// Starts every run on the thread pool and returns at once (threaded build only): the
+    /// cube, longest runs first, then each refinement round.
     #[cfg(feature = "threads")]
     pub fn start(&self) {
         use rayon::prelude::*;
-        use std::sync::atomic::Ordering;
         let shared = self.shared.clone();
         rayon::spawn(move || {
-            let order = shared.prepared.schedule(0..shared.prepared.len());
-            order.into_par_iter().with_max_len(1).for_each(|i| {
+            loop {
+                let round = {
+                    let p = shared.lock();
+                    if p.complete.is_some() {
+                        break;
+                    }
+                    p.round.clone()
+                };
+                let order = if round.start == 0 {
+                    shared.prepared.schedule(round)
+                } else {
+                    round.collect()
+                };
+                order.into_par_iter().with_max_len(1).for_each(|i| {
+                    if shared.cancel.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    let r = shared.run(i, None);
+                    shared.lock().store(i, r);
+                });
                 if shared.cancel.load(Ordering::Relaxed) {
-                    return;
+                    break;
                 }
-                let r = shared.prepared.run_one(i, None, Some(&shared.cancel));
-                shared.store(i, r);
-            });
+                shared.lock().advance(&shared.prepared);
+            }
             shared.finished.store(true, Ordering::Release);
         });
     }
 
     /// Records of the runs finished since the last call: `1 + RECORD_STRIDE` numbers each,
-    /// the grid index first.
+    /// the run index first.
     pub fn poll(&self) -> Vec<f64> {
-        let fresh: Vec<usize> =
-            std::mem::take(&mut *self.shared.fresh.lock().unwrap_or_else(|e| e.into_inner()));
-        let runs = self.shared.runs.lock().unwrap_or_else(|e| e.into_inner());
+        let mut p = self.shared.lock();
+        let fresh = std::mem::take(&mut p.fresh);
         let mut out = Vec::with_capacity(fresh.len() * (RECORD_STRIDE + 1));
         for i in fresh {
-            if let Some(r) = &runs[i] {
+            if let Some(r) = &p.results[i] {
                 out.push(i as f64);
                 records::push(&mut out, r);
             }
@@ -240,34 +334,58 @@ impl SweepJob {
 
     /// Asks the background runs to stop (each stops within a few thousand steps).
     pub fn cancel(&self) {
-        self.shared
-            .cancel
-            .store(true, std::sync::atomic::Ordering::Relaxed);
+        self.shared.cancel.store(true, Ordering::Relaxed);
     }
 
     /// Whether the background runs have all returned (finished or cancelled).
     #[wasm_bindgen(js_name = isFinished)]
     pub fn is_finished(&self) -> bool {
-        self.shared
-            .finished
-            .load(std::sync::atomic::Ordering::Acquire)
+        self.shared.finished.load(Ordering::Acquire)
     }
 
-    /// Runs grid indices `start .. start + count` (on the thread pool when there is one) and
-    /// returns their records, `RECORD_STRIDE` numbers per run.
+    /// Runs the next `count` runs (fewer when the sweep completes) on this thread and
+    /// returns their records as `poll` does: the run index, then `RECORD_STRIDE` numbers.
     #[wasm_bindgen(js_name = runBatch)]
-    pub fn run_batch(&self, start: usize, count: usize) -> Vec<f64> {
-        let end = (start + count).min(self.shared.prepared.len());
-        let results = self
-            .shared
-            .prepared
-            .run_range(start..end, &Hooks::default());
-        let mut out = Vec::with_capacity(results.len() * RECORD_STRIDE);
-        for (i, r) in results.into_iter().enumerate() {
-            records::push(&mut out, &r);
-            self.shared.runs.lock().unwrap_or_else(|e| e.into_inner())[start + i] = Some(r);
+    pub fn run_batch(&self, count: usize) -> Vec<f64> {
+        let shared = &self.shared;
+        let mut left = count;
+        while left > 0 {
+            let batch = {
+                let mut p = shared.lock();
+                if p.complete.is_some() {
+                    break;
+                }
+                let end = (p.next + left).min(p.round.end);
+                let batch = p.next..end;
+                p.next = end;
+                batch
+            };
+            left -= batch.len();
+            for i in batch {
+                let r = shared.run(i, None);
+                shared.lock().store(i, r);
+            }
+            let mut p = shared.lock();
+            if p.next == p.round.end {
+                p.advance(&shared.prepared);
+            }
         }
-        out
+        self.poll()
+    }
+
+    /// Runs grid point `index` once more and returns its record (`RECORD_STRIDE` numbers)
+    /// without touching the sweep: what the page's benchmark times.
+    #[wasm_bindgen(js_name = benchRun)]
+    pub fn bench_run(&self, index: usize) -> Result<Vec<f64>, JsError> {
+        if index >= self.shared.prepared.len() {
+            return Err(JsError::new(&format!(
+                "run {index} is not in the grid of {} runs",
+                self.shared.prepared.len()
+            )));
+        }
+        let mut out = Vec::with_capacity(RECORD_STRIDE);
+        records::push(&mut out, &self.shared.prepared.run_one(index, None, None));
+        Ok(out)
     }
 
     /// Steps the model `steps` times from straight driving at grid point 0's speed with no
@@ -280,15 +398,10 @@ impl SweepJob {
             .step_plainly(&p.grid().target(0), p.setup().maneuver.dt_s, steps);
     }
 
-    /// Whether every run is done.
+    /// Whether the sweep is complete (every run, refinement included).
     #[wasm_bindgen(js_name = isDone)]
     pub fn is_done(&self) -> bool {
-        self.shared
-            .runs
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .iter()
-            .all(Option::is_some)
+        self.shared.lock().complete.is_some()
     }
 
     /// `gggv.csv` of the finished sweep (the same bytes as the CLI).
@@ -328,38 +441,37 @@ impl SweepJob {
         Ok(out)
     }
 
-    /// The grid's axis values as JSON `{gz: [...], v: [...], ax: [...]}`.
+    /// The grid's axis values as JSON `{gz: [...], mu: [...], v: [...], ax: [...]}` (for an
+    /// adaptive sweep `ax` is the coarse start).
     #[wasm_bindgen(js_name = gridJson)]
     pub fn grid_json(&self) -> String {
         serde_json::to_string(self.shared.prepared.grid()).expect("serialises")
     }
 
-    /// Runs grid index `index` alone and returns its time series (see [`records::series`]).
+    /// Runs run `index` (a grid point or a probe) alone and returns its time series (see
+    /// [`records::series`]).
     #[wasm_bindgen(js_name = runSingle)]
     pub fn run_single(&self, index: usize) -> Result<SingleRun, JsError> {
-        if index >= self.shared.prepared.len() {
+        let started = self.len();
+        if index >= started {
             return Err(JsError::new(&format!(
-                "run {index} is not in the grid of {} runs",
-                self.shared.prepared.len()
+                "run {index} is not among the {started} runs of this sweep"
             )));
         }
         let mut ts = gggv::maneuver::TimeSeries::default();
-        let r = self.shared.prepared.run_one(index, Some(&mut ts), None);
+        let r = self.shared.run(index, Some(&mut ts));
         Ok(records::series(&r, &ts))
     }
 }
 
 impl SweepJob {
     fn result(&self) -> Result<gggv::sweep::SweepResult, JsError> {
-        let runs: Option<Vec<_>> = self
+        let runs = self
             .shared
-            .runs
             .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .iter()
-            .copied()
-            .collect();
-        let runs = runs.ok_or_else(|| JsError::new("the sweep has not finished"))?;
+            .complete
+            .clone()
+            .ok_or_else(|| JsError::new("the sweep has not finished"))?;
         Ok(self.shared.prepared.clone().finish(runs))
     }
 }
@@ -370,22 +482,86 @@ pub use records::SingleRun;
 mod tests {
     use super::*;
 
-    fn checked(grid: &str) -> serde_json::Value {
-        let json = format!("{{\"grid\": {grid}}}");
-        serde_json::from_str(&check_setup(&json)).unwrap()
+    use gggv::sweep::{self, Hooks};
+
+    fn checked(setup: &str) -> serde_json::Value {
+        serde_json::from_str(&check_setup(setup)).unwrap()
     }
 
-    /// The page runs cubes with one μ: a single μ ≠ 1 is fine, a μ sweep or an adaptive a_x
-    /// grid is refused at its field with the CLI flag that does it.
+    /// Runs a job to the end in batches of `batch` and returns (its records by run index,
+    /// its CSV).
+    fn run_in_batches(setup: &str, batch: usize) -> (Vec<Vec<f64>>, String) {
+        let job = SweepJob::new(setup).unwrap();
+        let mut records: Vec<Option<Vec<f64>>> = Vec::new();
+        while !job.is_done() {
+            let out = job.run_batch(batch);
+            assert!(
+                !out.is_empty(),
+                "a batch of an unfinished sweep runs something"
+            );
+            for r in out.chunks_exact(RECORD_STRIDE + 1) {
+                let i = r[0] as usize;
+                if records.len() <= i {
+                    records.resize(i + 1, None);
+                }
+                assert!(records[i].is_none(), "run {i} reported twice");
+                records[i] = Some(r[1..].to_vec());
+            }
+        }
+        assert_eq!(records.len(), job.len());
+        (
+            records
+                .into_iter()
+                .map(|r| r.expect("every run reported"))
+                .collect(),
+            job.csv().unwrap(),
+        )
+    }
+
+    const ADAPTIVE: &str = r#"{"grid": {"gz": "9.81", "v": "40", "ax": "-30:20:9",
+        "ax_adaptive_tol_mps2": 0.5}}"#;
+
+    /// The page's adaptive sweep, run in batches of any size, is the CLI's sweep: the same
+    /// CSV bytes, every probe reported once, 29 runs as in the README.
     #[test]
-    fn the_page_takes_one_mu_and_no_adaptive_refinement() {
-        assert_eq!(checked("{\"mu\": \"0.8\"}")["ok"], true);
-        let c = checked("{\"mu\": \"0.6:1:3\"}");
+    fn an_adaptive_sweep_in_batches_is_the_clis() {
+        let setup = parse_setup(ADAPTIVE).unwrap();
+        let cli = export::to_csv(&sweep::run(&setup, &Hooks::default()).unwrap());
+        for batch in [1, 7, 1000] {
+            let (records, csv) = run_in_batches(ADAPTIVE, batch);
+            assert_eq!(csv, cli, "batch {batch}");
+            assert_eq!(records.len(), 29);
+            // The cube first (grid order), the probes after it.
+            assert_eq!(records[0][2], -30.0);
+            assert!(records[10..].iter().all(|r| r[1] == 40.0 && r[0] == 9.81));
+        }
+    }
+
+    /// A μ sweep: each record carries its μ (index 10), in grid order g̃, μ, v, a_x.
+    #[test]
+    fn records_carry_mu() {
+        let setup = r#"{"grid": {"gz": "9.81", "mu": "0.6:1:3", "v": "40", "ax": "-30:20:6"}}"#;
+        assert_eq!(checked(setup)["ok"], true);
+        let (records, csv) = run_in_batches(setup, 5);
+        assert_eq!(records.len(), 3 * 6);
+        let mus: Vec<f64> = records.iter().map(|r| r[10]).collect();
+        assert_eq!(&mus[..6], &[0.6; 6]);
+        assert_eq!(&mus[12..], &[1.0; 6]);
+        assert!(csv.starts_with(export::CSV_HEADER_MU));
+        // The validation model's circle of radius 20 μ at a_x = 0 (index 4 is a_y,corr).
+        for r in records.iter().filter(|r| r[2] == 0.0) {
+            let exact = ((20.0 * r[10]).powi(2) - 4.0_f64).sqrt();
+            assert!((r[4] - exact).abs() < 1e-9, "{r:?}");
+        }
+    }
+
+    /// Errors name their field, so the page marks it.
+    #[test]
+    fn a_bad_mu_is_refused_at_its_field() {
+        let c = checked(r#"{"grid": {"mu": "0:1:3"}}"#);
         assert_eq!(c["ok"], false);
         assert_eq!(c["field"], "grid.mu");
-        assert!(c["message"].as_str().unwrap().contains("--mu"));
-        let c = checked("{\"ax_adaptive_tol_mps2\": 0.5}");
-        assert_eq!(c["field"], "grid.ax_adaptive_tol_mps2");
-        assert!(c["message"].as_str().unwrap().contains("--ax-adaptive"));
+        let c = checked(r#"{"grid": {"mu_axles": "front"}}"#);
+        assert_eq!(c["field"], "grid.mu_axles");
     }
 }

@@ -4,8 +4,9 @@
 use gggv::maneuver::{Phase, RunResult, Status, TimeSeries};
 use wasm_bindgen::prelude::*;
 
-/// Values per run: gz, v, ax, status code, ay_corr, ay_body, beta, kappa, steps, simulated_s.
-pub const RECORD_STRIDE: usize = 10;
+/// Values per run: gz, v, ax, status code, ay_corr, ay_body, beta, kappa, steps, simulated_s,
+/// mu.
+pub const RECORD_STRIDE: usize = 11;
 
 /// The status codes of a record (index 3).
 pub fn status_code(s: Status) -> f64 {
@@ -32,6 +33,7 @@ pub fn push(out: &mut Vec<f64>, r: &RunResult) {
         r.kappa_mps2_per_rad.unwrap_or(nan),
         r.steps as f64,
         r.simulated_s,
+        t.mu,
     ]);
 }
 

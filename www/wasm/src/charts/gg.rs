@@ -1,15 +1,13 @@
-//! The g-g slice: a_x over a_y for one (v, g̃), mirrored to both sides, points by status.
+//! The g-g slice: a_x over a_y for one (v, g̃, μ), mirrored to both sides, points by status;
+//! several speeds or friction scales overlaid in colours.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    draw_error, draw_legend, extent, padded, series_color, DrawResult, GgOptions, Mapping, RunPoint,
+    draw_error, draw_legend, extent, padded, same, series_color, DrawResult, GgOptions, Mapping,
+    RunPoint,
 };
-
-fn same(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * (1.0 + a.abs())
-}
 
 pub(crate) fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
@@ -17,19 +15,29 @@ pub(crate) fn draw<DB: DrawingBackend>(
     o: &GgOptions,
 ) -> DrawResult<Mapping> {
     root.fill(&WHITE).map_err(draw_error)?;
-    let slice: Vec<&RunPoint> = runs.iter().filter(|r| same(r.gz, o.gz)).collect();
+    let slice: Vec<&RunPoint> = runs
+        .iter()
+        .filter(|r| same(r.gz, o.gz) && o.mus.iter().any(|&mu| same(r.mu, mu)))
+        .collect();
+    let mu_max = o.mus.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let ay_max = slice
         .iter()
         .filter(|r| r.feasible())
         .map(|r| r.ay)
-        .fold(o.circle.map_or(1.0, |c| c[0]), f64::max);
+        .fold(o.circle.map_or(1.0, |c| c[0] * mu_max), f64::max);
     let (ax_lo, ax_hi) = extent(slice.iter().map(|r| r.ax));
     let (x0, x1) = padded(-ay_max, ay_max);
     let (y0, y1) = padded(ax_lo, ax_hi);
 
+    let mu_part = match o.mus.as_slice() {
+        [1.0] => String::new(),
+        [mu] => format!(", μ = {mu}"),
+        _ => String::new(),
+    };
     let title = match o.speeds.as_slice() {
-        [v] => format!("g-g slice at v = {v} m/s, g̃ = {} m/s²", o.gz),
-        _ => format!("g-g slices at g̃ = {} m/s²", o.gz),
+        [v] if o.mus.len() == 1 => format!("g-g slice at v = {v} m/s, g̃ = {} m/s²{mu_part}", o.gz),
+        [v] => format!("g-g slices at v = {v} m/s, g̃ = {} m/s²", o.gz),
+        _ => format!("g-g slices at g̃ = {} m/s²{mu_part}", o.gz),
     };
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 17))
@@ -47,34 +55,49 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .map_err(draw_error)?;
 
     if let Some([a_max, drag]) = o.circle {
-        let n = 200;
-        let pts: Vec<(f64, f64)> = (0..=n)
-            .map(|i| {
-                let t = std::f64::consts::PI * (2.0 * i as f64 / n as f64);
-                (a_max * t.sin(), a_max * t.cos() - drag)
-            })
-            .collect();
-        chart
-            .draw_series(LineSeries::new(
-                pts,
-                RGBColor(175, 175, 175).stroke_width(5),
-            ))
-            .map_err(draw_error)?
-            .label("analytic: a_y = √(a_max² − (a_x + d)²)")
-            .legend(|(x, y)| {
-                PathElement::new(
-                    vec![(x, y), (x + 18, y)],
-                    RGBColor(175, 175, 175).stroke_width(5),
-                )
-            });
+        let grey = RGBColor(175, 175, 175);
+        for (k, &mu) in o.mus.iter().enumerate() {
+            let n = 200;
+            let radius = mu * a_max;
+            let pts: Vec<(f64, f64)> = (0..=n)
+                .map(|i| {
+                    let t = std::f64::consts::PI * (2.0 * i as f64 / n as f64);
+                    (radius * t.sin(), radius * t.cos() - drag)
+                })
+                .collect();
+            let series = chart
+                .draw_series(LineSeries::new(pts, grey.stroke_width(5)))
+                .map_err(draw_error)?;
+            if k == 0 {
+                let formula = if o.mus == [1.0] {
+                    "analytic: a_y = √(a_max² − (a_x + d)²)"
+                } else {
+                    "analytic: a_y = √((μ a_max)² − (a_x + d)²)"
+                };
+                series.label(formula).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], grey.stroke_width(5))
+                });
+            }
+        }
     }
 
-    for (i, &v) in o.speeds.iter().enumerate() {
+    // One series per (μ, v): colours in that order.
+    let series: Vec<(f64, f64)> = o
+        .mus
+        .iter()
+        .flat_map(|&mu| o.speeds.iter().map(move |&v| (mu, v)))
+        .collect();
+    for (i, &(mu, v)) in series.iter().enumerate() {
         let color = series_color(i);
-        let mut feasible: Vec<&&RunPoint> = slice
-            .iter()
-            .filter(|r| same(r.v, v) && r.feasible())
-            .collect();
+        let label = if o.mus.len() > 1 && o.speeds.len() > 1 {
+            format!("μ = {mu}, v = {v} m/s")
+        } else if o.mus.len() > 1 {
+            format!("μ = {mu}")
+        } else {
+            format!("v = {v} m/s")
+        };
+        let at_v = || slice.iter().filter(move |r| same(r.v, v) && same(r.mu, mu));
+        let mut feasible: Vec<&&RunPoint> = at_v().filter(|r| r.feasible()).collect();
         feasible.sort_by(|a, b| a.ax.total_cmp(&b.ax));
         if feasible.len() >= 2 {
             // The envelope: right side upwards, left side back down, closed at a_y = 0.
@@ -88,12 +111,11 @@ pub(crate) fn draw<DB: DrawingBackend>(
             chart
                 .draw_series(LineSeries::new(path, color.stroke_width(2)))
                 .map_err(draw_error)?
-                .label(format!("v = {v} m/s"))
+                .label(label)
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
                 });
         }
-        let at_v = || slice.iter().filter(move |r| same(r.v, v));
         let under = at_v().filter(|r| r.status == 0 && r.ay.is_finite());
         chart
             .draw_series(under.flat_map(|r| {
@@ -142,6 +164,13 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .map_err(draw_error)?
         .label("infeasible a_x (at a_y = 0)")
         .legend(move |(x, y)| Cross::new((x + 9, y), 4, red.stroke_width(2)));
+    if slice.iter().any(|r| r.status == 3) {
+        chart
+            .draw_series(std::iter::empty::<Cross<(f64, f64), i32>>())
+            .map_err(draw_error)?
+            .label("failed run (at a_y = 0)")
+            .legend(|(x, y)| Cross::new((x + 9, y), 4, RGBColor(120, 120, 120).stroke_width(1)));
+    }
     draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     root.present().map_err(draw_error)?;
 

@@ -4,8 +4,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    draw_error, draw_legend, extent, padded, parse_records, series_color, DrawResult, KappaOptions,
-    Mapping,
+    draw_error, draw_legend, extent, mu_label, padded, parse_records, series_color, DrawResult,
+    KappaOptions, Mapping,
 };
 
 pub(crate) fn draw<DB: DrawingBackend>(
@@ -17,7 +17,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
     let runs = parse_records(records);
     let slice: Vec<_> = runs
         .iter()
-        .filter(|r| (r.gz - o.gz).abs() < 1e-9 && r.kappa.is_finite())
+        .filter(|r| r.in_slice(o.gz, o.mu) && r.kappa.is_finite())
         .collect();
     let (ax0, ax1) = extent(slice.iter().map(|r| r.ax));
     let (k0, k1) = extent(slice.iter().map(|r| r.kappa));
@@ -25,7 +25,11 @@ pub(crate) fn draw<DB: DrawingBackend>(
     let (y0, y1) = padded(k0.min(0.0), k1);
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            format!("lateral acceleration gain κ at g̃ = {} m/s²", o.gz),
+            format!(
+                "lateral acceleration gain κ at g̃ = {} m/s²{}",
+                o.gz,
+                mu_label(o.mu)
+            ),
             ("sans-serif", 17),
         )
         .margin(12)

@@ -19,6 +19,7 @@ use crate::records::RECORD_STRIDE;
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct RunPoint {
     pub gz: f64,
+    pub mu: f64,
     pub v: f64,
     pub ax: f64,
     /// 0 understeer, 1 oversteer, 2 infeasible, 3 failed.
@@ -31,6 +32,25 @@ impl RunPoint {
     pub fn feasible(&self) -> bool {
         self.status <= 1 && self.ay.is_finite()
     }
+
+    /// Whether the run belongs to the g̃ and (when given) the μ of a chart.
+    pub fn in_slice(&self, gz: f64, mu: Option<f64>) -> bool {
+        same(self.gz, gz) && mu.is_none_or(|mu| same(self.mu, mu))
+    }
+}
+
+/// Equal up to the rounding of a value that went through JSON.
+pub(crate) fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * (1.0 + a.abs())
+}
+
+/// ", μ = 0.8" for a chart of one μ, "" for a chart of every μ (or of a sweep without μ).
+pub(crate) fn mu_label(mu: Option<f64>) -> String {
+    mu.map_or(String::new(), |mu| format!(", μ = {mu}"))
+}
+
+fn one_mu() -> Vec<f64> {
+    vec![1.0]
 }
 
 /// The finished runs among `records` (unfinished ones have a NaN status).
@@ -40,6 +60,7 @@ pub(crate) fn parse_records(records: &[f64]) -> Vec<RunPoint> {
         .filter(|r| r[3].is_finite())
         .map(|r| RunPoint {
             gz: r[0],
+            mu: r[10],
             v: r[1],
             ax: r[2],
             status: r[3] as u8,
@@ -162,7 +183,11 @@ pub(crate) struct GgOptions {
     pub gz: f64,
     /// Speeds to draw (one, or all for the overlay) [m/s].
     pub speeds: Vec<f64>,
-    /// The analytic circle (a_max, drag) of the validation model, when it applies.
+    /// Friction scales to draw (one, or several overlaid) [–]; default `[1]`.
+    #[serde(default = "one_mu")]
+    pub mus: Vec<f64>,
+    /// The analytic circle (a_max, drag) of the validation model at μ = 1, when it applies
+    /// (drawn with radius μ·a_max for each μ).
     pub circle: Option<[f64; 2]>,
 }
 
@@ -171,6 +196,9 @@ pub(crate) struct GgOptions {
 pub(crate) struct KappaOptions {
     /// The g̃ whose speeds are shown [m/s²].
     pub gz: f64,
+    /// The μ shown (every μ when absent).
+    #[serde(default)]
+    pub mu: Option<f64>,
     /// Index of the highlighted run among all records, if any.
     pub highlight: Option<usize>,
 }
@@ -180,6 +208,9 @@ pub(crate) struct KappaOptions {
 pub(crate) struct SurfaceOptions {
     /// The g̃ shown [m/s²].
     pub gz: f64,
+    /// The μ shown (every μ when absent).
+    #[serde(default)]
+    pub mu: Option<f64>,
     /// Rotation about the vertical axis [rad].
     pub yaw: f64,
     /// Tilt [rad].

@@ -4,7 +4,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    draw_error, draw_legend, extent, finite_range, series_color, DrawResult, RunPoint,
+    draw_error, draw_legend, extent, finite_range, mu_label, series_color, DrawResult, RunPoint,
     SurfaceOptions,
 };
 
@@ -14,7 +14,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
     o: &SurfaceOptions,
 ) -> DrawResult<()> {
     root.fill(&WHITE).map_err(draw_error)?;
-    let slice: Vec<&RunPoint> = runs.iter().filter(|r| (r.gz - o.gz).abs() < 1e-9).collect();
+    let slice: Vec<&RunPoint> = runs.iter().filter(|r| r.in_slice(o.gz, o.mu)).collect();
     let ay = slice
         .iter()
         .filter(|r| r.feasible())
@@ -26,7 +26,11 @@ pub(crate) fn draw<DB: DrawingBackend>(
     let (v0, v1) = finite_range(v0, v1);
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            format!("g-g-g-v envelope at g̃ = {} m/s² (drag to rotate)", o.gz),
+            format!(
+                "g-g-g-v envelope at g̃ = {} m/s²{} (drag to rotate)",
+                o.gz,
+                mu_label(o.mu)
+            ),
             ("sans-serif", 17),
         )
         .margin(10)
