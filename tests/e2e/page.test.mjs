@@ -410,6 +410,7 @@ test('friction overlay on the double-track model: the peak a_y rises with μ (RE
     assert.ok(peak['0.6'] < peak['0.8'] && peak['0.8'] < peak['1'], JSON.stringify(peak));
     await page.check('#overlay-mu');
     await page.locator('#chart-gg').screenshot({ path: path.join(shots, 'friction-overlay-mf52.png') });
+    await page.screenshot({ path: path.join(shots, 'friction-page.png') });
     assert.deepEqual(b.errors, []);
   } finally {
     await b.close();
