@@ -1,7 +1,8 @@
 //! WebAssembly face of gggv: a thin mirror of the core for the page and its sweep worker.
 //!
-//! No physics lives here. The worker builds a [`SweepJob`] and runs it in batches (posting
-//! each batch's numbers and honouring cancel in between); the main thread validates setups,
+//! No physics lives here. The worker builds a [`SweepJob`] and runs it on the thread pool or
+//! in batches (posting the numbers of the finished runs and honouring cancel as it goes,
+//! adaptive rounds included); the main thread validates setups,
 //! encodes share links and draws the charts (plotters needs the DOM for text, so charts are
 //! never drawn in a worker).
 
@@ -9,8 +10,7 @@ mod charts;
 mod records;
 
 use gggv::export;
-use gggv::maneuver::Procedure;
-use gggv::maneuver::{RunResult, Target, TimeSeries};
+use gggv::maneuver::{Procedure, RunResult, Target, TimeSeries};
 use gggv::setup::{ModelKind, Setup};
 use gggv::share::{self, View};
 use gggv::sweep::{Prepared, Refinement};
@@ -32,11 +32,6 @@ fn js_error(e: impl std::fmt::Display) -> JsError {
 
 fn parse_setup(json: &str) -> Result<Setup, gggv::Error> {
     Setup::from_text(json, "the page's settings", None, None)
-}
-
-/// Checks a setup and prepares its sweep.
-fn prepare(setup: &Setup) -> Result<Prepared, gggv::Error> {
-    Prepared::new(setup)
 }
 
 /// Whether this module was built with the thread pool.
@@ -89,7 +84,7 @@ struct Checked {
 /// Checks a setup (JSON). Returns `{ok, field, message, runs}` as JSON; never throws.
 #[wasm_bindgen(js_name = checkSetup)]
 pub fn check_setup(json: &str) -> String {
-    let checked = match parse_setup(json).and_then(|s| prepare(&s)) {
+    let checked = match parse_setup(json).and_then(|s| Prepared::new(&s)) {
         Ok(p) => Checked {
             ok: true,
             field: None,
@@ -244,7 +239,7 @@ impl SweepJob {
     #[wasm_bindgen(constructor)]
     pub fn new(setup_json: &str) -> Result<SweepJob, JsError> {
         let setup = parse_setup(setup_json).map_err(js_error)?;
-        let prepared = prepare(&setup).map_err(js_error)?;
+        let prepared = Prepared::new(&setup).map_err(js_error)?;
         let progress = Mutex::new(Progress::new(&prepared));
         Ok(SweepJob {
             shared: Arc::new(Shared {
