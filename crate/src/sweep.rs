@@ -379,8 +379,9 @@ impl Prepared {
     /// indices from the cube's size on, in the order they were started; `hooks.progress` a
     /// total that grows with every round.
     pub fn refine(&self, runs: Vec<RunResult>, hooks: &Hooks) -> Vec<RunResult> {
-        let Some(mut refinement) = Refinement::new(self, runs.clone()) else {
-            return runs;
+        let mut refinement = match Refinement::new(self, runs) {
+            Ok(r) => r,
+            Err(runs) => return runs,
         };
         let mut next_index = self.len();
         let cancelled = || hooks.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
@@ -457,28 +458,47 @@ pub struct Refinement {
     /// Every slice's runs so far, sorted by a_x.
     slices: Vec<Vec<RunResult>>,
     stage: Stage,
-    /// The slice of each target of the round asked for (and, for chords, its interval).
-    asked: Vec<(usize, f64, f64, usize)>,
+    /// The intervals whose midpoints are the targets of the round asked for.
+    asked: Vec<Interval>,
+}
+
+/// An a_x interval of one slice to probe at its midpoint.
+#[derive(Clone, Copy, Debug)]
+struct Interval {
+    slice: usize,
+    lo: f64,
+    hi: f64,
+    /// Chord refinement depth (0 for an end's bracket).
+    depth: usize,
+}
+
+impl Interval {
+    fn mid(&self) -> f64 {
+        0.5 * (self.lo + self.hi)
+    }
 }
 
 #[derive(Clone, Debug)]
 enum Stage {
     /// Bisecting both ends; the number of rounds so far.
     Ends(usize),
-    /// Chords: (slice, a_x below, a_x above, depth) of the intervals to split next.
-    Chords(Vec<(usize, f64, f64, usize)>),
+    /// Chords: the intervals to split next.
+    Chords(Vec<Interval>),
 }
 
 impl Refinement {
-    /// Starts refining the cube's results `runs` (grid order); `None` when the setup asks for
-    /// no refinement or `runs` is not the whole cube.
-    pub fn new(prepared: &Prepared, runs: Vec<RunResult>) -> Option<Self> {
+    /// Starts refining the cube's results `runs` (grid order); gives `runs` back when the
+    /// setup asks for no refinement or `runs` is not the whole cube.
+    pub fn new(
+        prepared: &Prepared,
+        runs: Vec<RunResult>,
+    ) -> std::result::Result<Self, Vec<RunResult>> {
         let tol = prepared.setup.grid.ax_adaptive_tol_mps2;
         if tol <= 0.0 || runs.len() != prepared.len() {
-            return None;
+            return Err(runs);
         }
         let n_ax = prepared.grid.ax.len();
-        Some(Self {
+        Ok(Self {
             tol,
             grid: prepared.grid.clone(),
             slices: runs.chunks(n_ax).map(|c| c.to_vec()).collect(),
@@ -515,14 +535,23 @@ impl Refinement {
         match &mut self.stage {
             Stage::Ends(done) => {
                 *done += 1;
-                for (&(s, ..), r) in asked.iter().zip(results) {
-                    insert_sorted(&mut self.slices[s], r);
+                for (i, r) in asked.iter().zip(results) {
+                    insert_sorted(&mut self.slices[i.slice], r);
                 }
             }
             Stage::Chords(next) => {
-                for (&(s, lo, hi, depth), r) in asked.iter().zip(results) {
+                for (
+                    &Interval {
+                        slice,
+                        lo,
+                        hi,
+                        depth,
+                    },
+                    r,
+                ) in asked.iter().zip(results)
+                {
                     let mid = r.target.ax_mps2;
-                    let runs = &self.slices[s];
+                    let runs = &self.slices[slice];
                     let at = |ax: f64| {
                         runs.binary_search_by(|x| x.target.ax_mps2.total_cmp(&ax))
                             .ok()
@@ -532,10 +561,21 @@ impl Refinement {
                         (Some(a), Some(p), Some(b)) => Some(chord_distance(a, p, b)),
                         _ => None,
                     };
-                    insert_sorted(&mut self.slices[s], r);
+                    insert_sorted(&mut self.slices[slice], r);
                     if deviation.is_some_and(|d| d > self.tol) && depth < ADAPTIVE_MAX_DEPTH {
-                        next.push((s, lo, mid, depth + 1));
-                        next.push((s, mid, hi, depth + 1));
+                        let depth = depth + 1;
+                        next.push(Interval {
+                            slice,
+                            lo,
+                            hi: mid,
+                            depth,
+                        });
+                        next.push(Interval {
+                            slice,
+                            lo: mid,
+                            hi,
+                            depth,
+                        });
                     }
                 }
             }
@@ -547,9 +587,9 @@ impl Refinement {
         self.slices.concat()
     }
 
-    /// 1. The midpoints of the brackets around both ends of every slice's feasible range
-    ///    that are still wider than TOL (as (slice, a_x, a_x, 0)).
-    fn end_probes(&self) -> Vec<(usize, f64, f64, usize)> {
+    /// 1. The brackets around both ends of every slice's feasible range that are still at
+    ///    least TOL wide.
+    fn end_probes(&self) -> Vec<Interval> {
         let mut requests = Vec::new();
         for (s, runs) in self.slices.iter().enumerate() {
             let feasible = |r: &RunResult| r.status.is_feasible();
@@ -559,26 +599,35 @@ impl Refinement {
             ) else {
                 continue;
             };
-            let ax = |i: usize| runs[i].target.ax_mps2;
-            if first > 0 && ax(first) - ax(first - 1) >= self.tol {
-                let mid = 0.5 * (ax(first - 1) + ax(first));
-                requests.push((s, mid, mid, 0));
+            let bracket = |below: usize| Interval {
+                slice: s,
+                lo: runs[below].target.ax_mps2,
+                hi: runs[below + 1].target.ax_mps2,
+                depth: 0,
+            };
+            if first > 0 {
+                requests.push(bracket(first - 1));
             }
-            if last + 1 < runs.len() && ax(last + 1) - ax(last) >= self.tol {
-                let mid = 0.5 * (ax(last) + ax(last + 1));
-                requests.push((s, mid, mid, 0));
+            if last + 1 < runs.len() {
+                requests.push(bracket(last));
             }
         }
+        requests.retain(|i| i.hi - i.lo >= self.tol);
         requests
     }
 
     /// 2. Every interval between two neighbouring envelope points, at depth 1.
-    fn first_chords(&self) -> Vec<(usize, f64, f64, usize)> {
+    fn first_chords(&self) -> Vec<Interval> {
         let mut intervals = Vec::new();
         for (s, runs) in self.slices.iter().enumerate() {
             for w in runs.windows(2) {
                 if envelope_point(&w[0]).is_some() && envelope_point(&w[1]).is_some() {
-                    intervals.push((s, w[0].target.ax_mps2, w[1].target.ax_mps2, 1));
+                    intervals.push(Interval {
+                        slice: s,
+                        lo: w[0].target.ax_mps2,
+                        hi: w[1].target.ax_mps2,
+                        depth: 1,
+                    });
                 }
             }
         }
@@ -589,7 +638,7 @@ impl Refinement {
     fn asked_targets(&self) -> Vec<Target> {
         self.asked
             .iter()
-            .map(|&(s, lo, hi, _)| self.grid.slice_target(s, 0.5 * (lo + hi)))
+            .map(|i| self.grid.slice_target(i.slice, i.mid()))
             .collect()
     }
 }

@@ -194,10 +194,10 @@ impl Progress {
                 r.accept(results);
                 r
             }
-            None => match Refinement::new(prepared, results.clone()) {
-                Some(r) => self.refinement.insert(r),
-                None => {
-                    self.complete = Some(results);
+            None => match Refinement::new(prepared, results) {
+                Ok(r) => self.refinement.insert(r),
+                Err(cube) => {
+                    self.complete = Some(cube);
                     return;
                 }
             },
