@@ -532,6 +532,22 @@ mod tests {
         }
     }
 
+    /// Adaptive rounds over several μ and speeds at once: still the CLI's bytes.
+    #[test]
+    fn an_adaptive_mu_sweep_in_batches_is_the_clis() {
+        let json = r#"{"grid": {"gz": "9.81", "mu": "0.6:1:2", "v": "30:40:2",
+            "ax": "-30:20:5", "ax_adaptive_tol_mps2": 1.0}}"#;
+        let setup = parse_setup(json).unwrap();
+        let cli = export::to_csv(&sweep::run(&setup, &Hooks::default()).unwrap());
+        let (records, csv) = run_in_batches(json, 13);
+        assert_eq!(csv, cli);
+        assert!(
+            records.len() > 4 * 6,
+            "{} runs: the refinement added probes",
+            records.len()
+        );
+    }
+
     /// A μ sweep: each record carries its μ (index 10), in grid order g̃, μ, v, a_x.
     #[test]
     fn records_carry_mu() {
