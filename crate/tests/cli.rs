@@ -630,6 +630,15 @@ fn bad_mu_and_tolerances_are_refused_naming_the_flag() {
             vec!["--set", "grid.ax_adaptive_tol_mps2=-2"],
             vec!["grid.ax_adaptive_tol_mps2", "-2", ">= 0"],
         ),
+        (
+            vec!["--mu-axles", "middle"],
+            vec!["--mu-axles", "middle", "both", "front", "rear"],
+        ),
+        // The validation model has one force circle.
+        (
+            vec!["--mu", "0.8", "--mu-axles", "rear"],
+            vec!["grid.mu_axles", "rear", "\"both\""],
+        ),
     ] {
         let args = with(&extra);
         let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
