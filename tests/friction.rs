@@ -91,14 +91,41 @@ fn mu_sweep_is_identical_for_any_thread_count_and_round_trips() {
     );
 }
 
-/// The planner exports hold one μ: a μ sweep is refused with a message naming grid.mu.
+/// A planner export holds one μ: a format alone refuses a μ sweep naming grid.mu, and
+/// `export_files` writes one set per μ below `mu_<μ>/`, each the bytes of a sweep of that μ
+/// alone.
 #[test]
-fn exports_refuse_a_mu_sweep() {
-    let result = sweep::run(&validation_mu_setup(), &Hooks::default()).unwrap();
+fn a_mu_sweep_exports_one_set_per_mu() {
+    let mut setup = validation_mu_setup();
+    setup.grid.v = Range::new(30.0, 60.0, 4); // MLTS needs 4 speeds
+    setup.grid.gz = Range::new(9.81, 12.0, 2); // TUMRT 2 g̃ values
+    let result = sweep::run(&setup, &Hooks::default()).unwrap();
     for f in export::Format::ALL {
         let e = f.build(&result).unwrap_err().to_string();
-        assert!(e.contains("grid.mu") && e.contains("--mu"), "{f}: {e}");
+        assert!(e.contains("grid.mu") && e.contains("mu_<μ>/"), "{f}: {e}");
     }
+    let files = export::export_files(&result, &export::Format::ALL).unwrap();
+    for mu in [0.6, 0.8, 1.0] {
+        let mut alone = setup.clone();
+        alone.grid.mu = Range::single(mu);
+        let single = sweep::run(&alone, &Hooks::default()).unwrap();
+        assert_eq!(result.at_mu(mu).unwrap(), single);
+        let expected = export::export_files(&single, &export::Format::ALL).unwrap();
+        let prefix = format!("mu_{mu}/");
+        let got: Vec<(String, Vec<u8>)> = files
+            .iter()
+            .filter_map(|(p, b)| Some((p.strip_prefix(&prefix)?.to_string(), b.clone())))
+            .collect();
+        assert_eq!(got, expected, "μ = {mu}");
+    }
+    assert_eq!(
+        files.len(),
+        3 * export::export_files(&result.at_mu(1.0).unwrap(), &export::Format::ALL)
+            .unwrap()
+            .len()
+    );
+    let e = result.at_mu(0.7).unwrap_err().to_string();
+    assert!(e.contains("0.7") && e.contains("0.6"), "{e}");
 }
 
 /// MF52 at v = 40, g̃ = 9.81, a_x = 0, 4 ms: the peak a_y rises with μ = λ on all wheels.

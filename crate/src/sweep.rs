@@ -73,6 +73,32 @@ impl SweepResult {
         self.setup.grid.ax_adaptive_tol_mps2 > 0.0
     }
 
+    /// The runs of one friction scale `mu` of the grid, as the result of a sweep of that μ
+    /// alone would hold them (the runs are independent, so they are the same runs).
+    pub fn at_mu(&self, mu: f64) -> Result<SweepResult> {
+        if !self.grid.mu.contains(&mu) {
+            return Err(Error::invalid(
+                "mu",
+                mu,
+                format!("one of the sweep's friction scales {:?}", self.grid.mu),
+            ));
+        }
+        let mut setup = self.setup.clone();
+        setup.grid.mu = crate::setup::Range::single(mu);
+        let mut grid = self.grid.clone();
+        grid.mu = vec![mu];
+        Ok(SweepResult {
+            setup,
+            grid,
+            runs: self
+                .runs
+                .iter()
+                .filter(|r| r.target.mu == mu)
+                .cloned()
+                .collect(),
+        })
+    }
+
     /// The runs of every (g̃, μ, v) slice as index ranges into `runs`, in slice order
     /// (i_gz · n_μ · n_v + i_μ · n_v + i_v; see [`GridValues::slice_target`]). Checks that the
     /// runs are in grid order: for a cube one run per grid point, for an adaptive sweep each

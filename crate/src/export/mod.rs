@@ -128,7 +128,20 @@ impl FromStr for Format {
 /// Every file of `formats` in memory, as (path relative to the export folder with `/`
 /// separators, bytes). A format named twice is built once; the files come in the order the
 /// formats are named. Nothing is returned if any format refuses the result.
+///
+/// The planners' formats describe one road surface: a sweep of several friction scales μ
+/// gets one set per μ, below `mu_<μ>/` (`mu_0.6/ggv.csv`, …), each the bytes a sweep of
+/// that μ alone exports.
 pub fn export_files(result: &SweepResult, formats: &[Format]) -> Result<Vec<(String, Vec<u8>)>> {
+    if result.grid.mu.len() > 1 {
+        let mut out = Vec::new();
+        for &mu in &result.grid.mu {
+            for (path, bytes) in export_files(&result.at_mu(mu)?, formats)? {
+                out.push((format!("mu_{mu}/{path}"), bytes));
+            }
+        }
+        return Ok(out);
+    }
     let mut seen = Vec::with_capacity(formats.len());
     let mut out = Vec::new();
     for &format in formats {
@@ -153,6 +166,8 @@ pub fn export_files(result: &SweepResult, formats: &[Format]) -> Result<Vec<(Str
 /// DIR/reference/{gg_array,v_list,g_list}.npy
 /// DIR/reference/gggv_results.csv
 /// ```
+///
+/// and for a sweep of several μ the same below `DIR/mu_<μ>/` for each μ.
 ///
 /// All files are built before the first is written, so a refused grid leaves `dir` as it was.
 pub fn write_exports(result: &SweepResult, formats: &[Format], dir: &Path) -> Result<Vec<PathBuf>> {

@@ -50,8 +50,8 @@ pub(crate) fn check(result: &SweepResult) -> Result<Slices<'_>> {
         return Err(Error::invalid(
             "grid.mu",
             format!("[{}]", values.join(", ")),
-            "the planner exports hold one friction scale μ; export a sweep with a single \
-             --mu value (one sweep per μ)",
+            "a planner export holds one friction scale μ; export_files writes one set per \
+             μ (mu_<μ>/), or run a single --mu value",
         ));
     }
     Ok(Slices { result, ranges })
