@@ -377,6 +377,17 @@ test('a μ sweep runs in the page with the CLI\'s bytes, overlays its slices and
     await page.selectOption('#select-mu', '0');
     assert.equal(await page.evaluate(() => JSON.parse(document.getElementById('chart-kappa').dataset.options).mu), 0.6);
     link = page.url();
+    // Planner exports: one set per μ, each the CLI's bytes for that μ alone.
+    await page.click('#exports summary');
+    await page.click('#exports button[data-format="ggv-csv"]');
+    await page.waitForFunction(() => document.querySelectorAll('#export-files a').length >= 6);
+    const ggv = await page.evaluate(async () => {
+      const a = [...document.querySelectorAll('#export-files a')].find((x) => x.textContent === 'mu_0.8/ggv.csv');
+      return a ? (await fetch(a.href)).text() : null;
+    });
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'gggv-mu-'));
+    execFileSync(gggv, ['sweep', '--model', 'validation', '--v', '40', '--gz', '9.81', '--ax', '-30:20:24', '--mu', '0.8', '--export', 'ggv-csv', '--out', dir], { stdio: 'ignore' });
+    assert.equal(ggv, fs.readFileSync(path.join(dir, 'ggv.csv'), 'utf8'));
     assert.deepEqual(b.errors, []);
   } finally {
     await b.close();
