@@ -167,7 +167,7 @@ fn mu_on_one_axle_changes_the_balance() {
         setup.grid.ax = Range::single(0.0);
         setup.grid.mu = Range::single(0.8);
         setup.grid.mu_axles = axles;
-        let r = sweep::run(&setup, &Hooks::default()).unwrap().runs[0];
+        let r = sweep::run(&setup, &Hooks::default()).unwrap().runs[0].clone();
         (r.status, r.ay_corr_mps2.unwrap())
     };
     let (both_status, both) = limit(FrictionAxles::Both);

@@ -63,8 +63,16 @@ export const PHASES = [
   ['step_return', 'Return (reference)', 'The reference procedure steers back to straight and waits for a_y to decay before ramping.'],
   ['wait_ramp', 'Wait', 'κ is known; the ramp starts on the next settled, calm sample.'],
   ['ramp', 'Ramp', 'The steering rises at δ̇, so a_y rises at about 1 m/s³. The run watches for the understeer peak (a_y stops rising) and for open-loop instability (the yaw rate departs from a_y·cosβ/v).'],
-  ['stopped', 'Stop', 'The run ends and its limit sample is taken: the a_y peak (understeer) or the last stable sample before the instability (oversteer), corrected for side slip.'],
+  ['stopped', 'Stop', 'The ramp ends. At a clean understeer peak (the car steady there) its a_y peak is the limit, corrected for side slip. Otherwise the stability search below decides.'],
 ];
+
+/** Why the ramp alone overshoots, and what the held-steering tests do (shown with them). */
+export const HOLD_NOTE = 'Why the ramp alone is not enough: where the limit is oversteer, the steady states end in a fold. ' +
+  'Just above the largest stable steering angle the car does not spin at once; it drifts for tens of seconds with a_y still ' +
+  'climbing and small yaw-error signals, so any ramp, at any rate, runs past the fold and counts the a_y of a beginning spin. ' +
+  'The stability search therefore holds the steering fixed at chosen angles, each from a state saved during the ramp, and ' +
+  'watches whether a_y·cosβ and β settle (steady) or run away (leaving). The limit is the largest a_y the car holds: near ' +
+  'the fold the steady a_y rises as a_f − c·√(δ_f − δ), fitted through the steady holds just below the smallest angle the car left.';
 
 export const STOP_REASONS = {
   peak_found: 'a_y had not risen for 2 s: the understeer peak was found',
@@ -78,4 +86,5 @@ export const STOP_REASONS = {
   diverged: 'the model diverged (its accelerations passed 10 g)',
   no_stable_sample: 'no stable sample preceded the instability',
   cancelled: 'the run was cancelled',
+  no_steady_state: 'no held steering angle was steady: the car is not open-loop stable on this branch',
 };

@@ -7,7 +7,7 @@
 import init, * as W from './pkg-st/gggv_web.js';
 import { Editor } from './editor.js';
 import { OcdEditor } from './ocd-editor.js';
-import { PHASES, STATUS, STOP_REASONS, nearest, toData, wireDownloads } from './charts.js';
+import { HOLD_NOTE, PHASES, STATUS, STOP_REASONS, nearest, toData, wireDownloads } from './charts.js';
 
 const $ = (id) => document.getElementById(id);
 let STRIDE = 0; // values per run record: gz, v, ax, status, ay_corr, ay_body, beta, kappa, steps, sim_s, mu
@@ -541,7 +541,43 @@ function showSingle(m) {
     li.append(b, key === 'stopped' ? `${text} This run stopped because ${STOP_REASONS[r.stop_reason] ?? r.stop_reason}.` : text);
     list.append(li);
   });
+  showHolds(r);
   $('card-run').scrollIntoView({ behavior: 'smooth', block: 'nearest' });
+}
+
+/** The held-steering tests of the stability search, with why the ramp alone overshoots. */
+function showHolds(r) {
+  const box = $('hold-notes');
+  box.replaceChildren();
+  const l = r.limit;
+  if (!l || l.method !== 'stability_search') {
+    box.hidden = true;
+    return;
+  }
+  box.hidden = false;
+  const p = document.createElement('p');
+  p.textContent = HOLD_NOTE;
+  const summary = document.createElement('p');
+  const found = r.ay_corr_mps2 != null ? `${r.ay_corr_mps2.toFixed(4)} m/s² at δ = ${l.delta_rad.toFixed(6)} rad` : 'no steady state';
+  summary.textContent = `Here the ramp alone gave a_y,corr = ${l.ramp_ay_corr_mps2.toFixed(4)} m/s² at δ = ${l.ramp_delta_rad.toFixed(6)} rad; ` +
+    `the held-steering tests give ${found}` + (l.fold ? ' (the fitted fold).' : '.');
+  const table = document.createElement('table');
+  table.className = 'holds';
+  const head = table.createTHead().insertRow();
+  for (const h of ['#', 'held δ [rad]', 'verdict', 'a_y,corr [m/s²]', 'β [rad]', 'held [s]']) {
+    const th = document.createElement('th');
+    th.textContent = h;
+    head.append(th);
+  }
+  const body = table.createTBody();
+  l.holds.forEach((h, k) => {
+    const row = body.insertRow();
+    row.className = `hold-${h.verdict}`;
+    for (const v of [k + 1, h.delta_rad.toFixed(7), h.verdict, h.ay_corr_mps2.toFixed(4), h.beta_rad.toFixed(5), h.held_s.toFixed(1)]) {
+      row.insertCell().textContent = String(v);
+    }
+  });
+  box.append(p, summary, table);
 }
 
 // ---------------------------------------------------------------- start

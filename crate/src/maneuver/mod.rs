@@ -7,28 +7,41 @@
 //! 2. **Gain test.** On a settled car a small steering step Δδ measures κ = Δa_y / Δδ
 //!    (paper eq. 2); the ramp rate is δ̇ = (target rate) / κ.
 //! 3. **Ramp.** δ rises at δ̇ until the understeer peak (a_y stops rising) or open-loop
-//!    instability (the yaw-rate form of |a_y − vψ̇| > ε_th).
-//! 4. **Result.** a_y at the limit sample, corrected for side slip:
+//!    instability (the yaw-rate form of |a_y − vψ̇| > ε_th). States are saved on the way.
+//! 4. **Stability search** (gggv). Unless the ramp ended at a clean understeer peak, held
+//!    steering tests from the saved states find the largest a_y the car holds with the
+//!    steering fixed: the ramp overshoots a fold of the steady states (`search.rs`).
+//! 5. **Result.** a_y at the limit, corrected for side slip:
 //!    a_y,corr = a_y cosβ − a_x sinβ (paper eq. 4).
 //!
-//! A run keeps no state outside this function, so runs never influence each other.
+//! Each phase is a small type with its own stop rules; the loop in [`run`] only steps the
+//! model ([`plant::Plant`]) and hands each sample to the current phase. A run keeps no state
+//! outside this function, so runs never influence each other.
 
 mod filters;
+mod phases;
 mod pid;
+mod plant;
+mod search;
 mod settings;
+mod steady;
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
 use serde::{Deserialize, Serialize};
 
 pub use filters::MovingMean;
 pub use pid::SpeedPid;
-pub use settings::{DriveSettings, ManeuverSettings, Procedure, SettleSignal};
+pub use search::{HoldTest, Verdict};
+pub use settings::{
+    DriveSettings, HoldSettings, ManeuverSettings, Procedure, Scoring, SettleSignal,
+};
 
-use crate::model::{InitialState, Inputs, VehicleModel};
-
-/// Gravity of the model frame [m/s²]; F_z,ext emulates g̃ − G_MPS2.
-pub const G_MPS2: f64 = 9.81;
+use crate::model::VehicleModel;
+pub use crate::model::G_MPS2;
+use crate::num::max0;
+use phases::{Counts, GainStep, GainTest, LimitSample, Ramp, RampEnd};
+use plant::{Plant, Recorder};
 
 /// One point of the grid: what the run emulates.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -108,6 +121,8 @@ pub enum StopReason {
     NoStableSample,
     /// The caller cancelled the run.
     Cancelled,
+    /// The stability search found no steering angle the car holds steadily.
+    NoSteadyState,
 }
 
 impl StopReason {
@@ -125,6 +140,7 @@ impl StopReason {
             StopReason::Diverged => "diverged",
             StopReason::NoStableSample => "no_stable_sample",
             StopReason::Cancelled => "cancelled",
+            StopReason::NoSteadyState => "no_steady_state",
         }
     }
 }
@@ -145,6 +161,8 @@ pub enum Phase {
     Ramp,
     /// The run has ended (last sample).
     Stopped,
+    /// A held-steering test of the stability search (in [`TimeSeries::holds`]).
+    Hold,
 }
 
 impl Phase {
@@ -157,12 +175,50 @@ impl Phase {
             Phase::WaitRamp => "wait_ramp",
             Phase::Ramp => "ramp",
             Phase::Stopped => "stopped",
+            Phase::Hold => "hold",
         }
     }
 }
 
+/// How the limit of a run was found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LimitMethod {
+    /// The ramp's a_y peak, with a steady car there (a clean understeer peak): its value.
+    RampPeak,
+    /// The ramp's last stable sample before the instability (no stability search).
+    RampLastStable,
+    /// The reference's scoring of the ramp (`Scoring::Reference`).
+    RampReference,
+    /// The largest a_y of a steady held-steering test (`search.rs`).
+    StabilitySearch,
+}
+
+/// How the limit was found: written to `gggv.json` (not to the CSV).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LimitDetail {
+    /// Ramp peak, ramp scoring or stability search.
+    pub method: LimitMethod,
+    /// Steering angle of the limit [rad].
+    pub delta_rad: f64,
+    /// What the ramp alone gave: a_y,corr at its limit sample [m/s²].
+    pub ramp_ay_corr_mps2: f64,
+    /// The ramp's steering angle at that sample [rad].
+    pub ramp_delta_rad: f64,
+    /// Largest steady and smallest not-steady held δ [rad] (stability search only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bracket_rad: Option<[Option<f64>; 2]>,
+    /// The fold (δ_f [rad], a_y cosβ [m/s²]) fitted to the steady holds, when a fit
+    /// described them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fold: Option<[f64; 2]>,
+    /// The held-steering tests, in the order they were made.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub holds: Vec<HoldTest>,
+}
+
 /// The outcome of one run.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
     /// What was emulated.
     pub target: Target,
@@ -182,7 +238,7 @@ pub struct RunResult {
     pub kappa_mps2_per_rad: Option<f64>,
     /// Ramp steering rate δ̇ = rate / κ [rad/s].
     pub delta_rate_radps: Option<f64>,
-    /// Model steps simulated.
+    /// Model steps simulated, the held-steering tests included.
     pub steps: u64,
     /// Simulated time [s].
     pub simulated_s: f64,
@@ -190,6 +246,9 @@ pub struct RunResult {
     /// rather than a point of the coarse grid. Older results without it read as `false`.
     #[serde(default)]
     pub adaptive: bool,
+    /// How the limit was found (feasible runs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limit: Option<LimitDetail>,
 }
 
 /// One recorded sample of a run's time series.
@@ -232,47 +291,52 @@ pub struct TimeSeries {
     pub samples: Vec<Sample>,
     /// Extra signals, `signal_names.len()` values per sample, row after row.
     pub signals: Vec<f64>,
+    /// The held-steering tests of the stability search, one series each (in the order of
+    /// [`LimitDetail::holds`]); their time runs on from the saved ramp state they start at.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub holds: Vec<TimeSeries>,
 }
 
-/// What the run remembers about a candidate limit sample.
-#[derive(Clone, Copy, Debug)]
-struct LimitSample {
-    ay_vf: f64,
-    ay_body: f64,
-    q: f64,
+/// Where the run is.
+enum Stage<M> {
+    /// External forces ramp in, the PID holds v, δ = 0; the gain test starts once settled.
+    Settle,
+    /// The gain test.
+    Gain(GainTest),
+    /// Reference procedure: δ back at 0 until a_y has decayed (from step `start` on).
+    Return { start: u64 },
+    /// κ is known; the ramp starts from `delta` on a settled, calm car.
+    WaitRamp { delta: f64 },
+    /// δ rises at δ̇.
+    Ramp(Box<Ramp<M>>),
 }
 
-/// What the next step needs of the previous sample.
-#[derive(Clone, Copy, Debug)]
-struct Previous {
-    v: f64,
-    ay_vf: f64,
-    ay: f64,
-    ax: f64,
-    yaw_err: f64,
-}
-
-impl TimeSeries {
-    fn push<M: VehicleModel>(&mut self, model: &M, sample: Sample, buf: &mut [f64]) {
-        self.samples.push(sample);
-        model.signals(buf);
-        self.signals.extend_from_slice(buf);
+impl<M> Stage<M> {
+    fn phase(&self) -> Phase {
+        match self {
+            Stage::Settle => Phase::Settle,
+            Stage::Gain(_) => Phase::StepTest,
+            Stage::Return { .. } => Phase::StepReturn,
+            Stage::WaitRamp { .. } => Phase::WaitRamp,
+            Stage::Ramp(_) => Phase::Ramp,
+        }
     }
 }
 
-/// Per-step signals derived from the model outputs.
-#[derive(Clone, Copy, Debug)]
-struct Derived {
-    v: f64,
-    /// v_y / v_x (tan β).
-    q: f64,
-    ay_vf: f64,
+/// How the stepping loop ended.
+enum End<M> {
+    /// Before or without a ramp result.
+    Plain(Status, StopReason),
+    /// The ramp ended.
+    Ramp(RampEnd, Box<Ramp<M>>),
 }
 
 /// Runs the manoeuvre for `target` on `model`.
 ///
-/// `record` receives the full time series when given. `cancel` is polled every few thousand
-/// steps; a cancelled run ends with [`StopReason::Cancelled`].
+/// `record` receives the full time series when given (the held-steering tests in
+/// [`TimeSeries::holds`]). `cancel` is polled every few thousand steps; a cancelled run ends
+/// with [`StopReason::Cancelled`]. `model` is left in the state of the main trajectory's last
+/// step.
 pub fn run<M: VehicleModel>(
     model: &mut M,
     target: &Target,
@@ -281,325 +345,239 @@ pub fn run<M: VehicleModel>(
     mut record: Option<&mut TimeSeries>,
     cancel: Option<&AtomicBool>,
 ) -> RunResult {
-    let dt = s.dt_s;
-    let v_set = target.v_mps;
-    let (r_front, r_rear) = model.rolling_radii_m();
-    let (wf, wr) = (v_set / r_front, v_set / r_rear);
-    model.reset(&InitialState {
-        v_x_mps: v_set,
-        wheel_speed_radps: [wf, wf, wr, wr],
-    });
-    model.set_friction_scale(target.mu);
-    let mass = model.mass_kg();
-    let fx_ext_full = -mass * target.ax_mps2;
-    let fz_ext_full = -mass * (target.gz_mps2 - G_MPS2);
-
-    let n_mean = s.steps(s.mean_window_s).max(1);
-    let wait_pid = s.steps(s.wait_pid_s);
-    let wait_ext = s.steps(s.wait_ext_force_s);
-    let n_ext_ramp = s.ext_force_ramp_steps(target.ax_mps2, target.gz_mps2);
-    let inv_ext_ramp = 1.0 / n_ext_ramp.max(1) as f64;
-    let inv_window_dt = 1.0 / (n_mean as f64 * dt);
-    let full_ext = wait_ext + n_ext_ramp;
-    let n_rise = s.steps(s.step_rise_s).max(1);
-    let n_read = s.steps(s.step_read_s);
-    let n_return = s.steps(s.step_return_s);
-    let n_no_increase = s.steps(s.no_increase_s);
-    let max_steps = s.steps(s.t_max_s);
-
-    let mut pid = SpeedPid::new(
-        s.pid_kp,
-        s.pid_ki,
-        s.pid_kd,
-        s.torque_min_nm,
-        s.torque_max_nm,
-    );
-    let mut mean_ax = MovingMean::new(n_mean as usize);
-    let mut mean_yaw_err = MovingMean::new(n_mean as usize);
-    let mut window_v = MovingMean::new(n_mean as usize);
-    let mut window_ay = MovingMean::new(n_mean as usize);
-    let n_hold_max = s.steps(s.step_hold_max_s);
-
-    if let Some(ts) = record.as_deref_mut() {
-        ts.signal_names = model.signal_names().iter().map(|n| n.to_string()).collect();
-        ts.samples.clear();
-        ts.signals.clear();
-    }
-    let n_signals = model.signal_names().len();
-    let mut signal_buf = vec![0.0; n_signals];
-
-    let mut phase = Phase::Settle;
-    let mut phase_start = 0u64;
-    let mut ay_at_step_start = 0.0;
-    let mut delta = 0.0;
+    let mut plant = Plant::new(model.clone(), target, s);
+    let n = Counts::new(s, plant.c.n_mean);
+    let mut rec = record
+        .as_deref_mut()
+        .map(|ts| Recorder::new(ts, &plant.model));
+    let mut stage: Stage<M> = Stage::Settle;
     let mut kappa = None;
     let mut delta_rate = None;
-    let mut running_max: Option<LimitSample> = None;
-    let mut last_stable: Option<LimitSample> = None;
-    let mut no_increase = 0u64;
-    let mut prev: Option<Previous> = None;
-    let mut steps = 0u64;
-    // Feedforward force [N]: −m·a_x,0 + F_x,ext(start), fixed when the PID starts.
-    let mut ff_base: Option<f64> = None;
+    let mut sent = (0.0, 0.0); // (δ sent, a_y cosβ) of the last step
 
-    let outcome: (Status, StopReason, Option<LimitSample>) = loop {
-        let i = steps;
-        if i % 4096 == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-            break (Status::Failed, StopReason::Cancelled, None);
-        }
-        let out = model.outputs();
-        let finite = out.v_x_mps.is_finite()
-            && out.v_y_mps.is_finite()
-            && out.a_x_mps2.is_finite()
-            && out.a_y_mps2.is_finite()
-            && out.yaw_rate_radps.is_finite();
-        if !finite {
-            break (Status::Failed, StopReason::NonFinite, None);
-        }
-        let limit = s.diverged_accel_mps2;
-        if limit > 0.0 && (out.a_x_mps2.abs() > limit || out.a_y_mps2.abs() > limit) {
-            break (Status::Failed, StopReason::Diverged, None);
-        }
-        let d = derive(&out);
-        let yaw_err_sample = out.yaw_rate_radps - d.ay_vf / d.v;
-
-        // Moving means over the samples [i − N, i): push the previous sample.
-        let (mut yaw_err, mut yaw_err_rate, mut ax_mean_valid, mut ax_mean) =
-            (0.0, 0.0, false, 0.0);
-        let mut ay_rate = f64::INFINITY; // rate of a_y·cosβ over the window [m/s³]
-        if let Some(p) = prev {
-            let old_err = mean_yaw_err.push(p.yaw_err);
-            let old_v = window_v.push(p.v);
-            let old_ay = window_ay.push(p.ay_vf);
-            mean_ax.push(p.ax);
-            if i > n_mean {
-                yaw_err = mean_yaw_err.mean().abs();
-                yaw_err_rate = (p.yaw_err - old_err).abs() * inv_window_dt;
-                ax_mean_valid = true;
-                ay_rate = (p.ay_vf - old_ay) * inv_window_dt;
-                ax_mean = match s.settle_signal {
-                    SettleSignal::Speed => (p.v - old_v) * inv_window_dt,
-                    SettleSignal::ModelAx => mean_ax.mean(),
-                };
+    let end: End<M> = 'run: loop {
+        if let Stage::Ramp(r) = &mut stage {
+            if s.stability_search {
+                r.save(&plant, sent.0, sent.1);
             }
         }
-
-        // External forces, ramped in linearly.
-        let ramp_in = if i > wait_ext {
-            ((i - wait_ext) as f64 * inv_ext_ramp).min(1.0)
-        } else {
-            0.0
+        let o = match plant.observe(s, cancel) {
+            Ok(o) => o,
+            Err(reason) => break End::Plain(Status::Failed, reason),
         };
-        let fx_ext = ramp_in * fx_ext_full;
-        let fz_ext = ramp_in * fz_ext_full;
+        if o.active && o.speed_err.abs() > s.speed_loss_mps {
+            break match stage {
+                Stage::Ramp(r) => End::Ramp(r.end(StopReason::SpeedLost, s), r),
+                _ => End::Plain(Status::Infeasible, StopReason::SpeedLost),
+            };
+        }
+        if o.i >= plant.c.max_steps {
+            break match stage {
+                Stage::Settle | Stage::Gain(_) => {
+                    End::Plain(Status::Infeasible, StopReason::TimeLimit)
+                }
+                _ => End::Plain(Status::Failed, StopReason::TimeLimit),
+            };
+        }
 
-        let speed_err = v_set - d.v;
-        let within = |v_tol: f64, ax_tol: f64| {
-            i > full_ext && speed_err.abs() < v_tol && ax_mean_valid && ax_mean.abs() < ax_tol
+        // The current phase decides δ; a phase that ends hands the same sample on.
+        let delta = loop {
+            match &mut stage {
+                Stage::Settle => {
+                    if o.settled {
+                        stage = Stage::Gain(GainTest::new(&o, plant.c.n_mean));
+                        continue;
+                    }
+                    break 0.0;
+                }
+                Stage::Gain(g) => match g.sample(&o, s, &n) {
+                    GainStep::Steer(d) => break d,
+                    GainStep::Restart => {
+                        stage = Stage::Settle;
+                        break 0.0;
+                    }
+                    GainStep::Fail(reason) => break 'run End::Plain(Status::Failed, reason),
+                    GainStep::Measured(k) => {
+                        kappa = Some(k);
+                        if !(k.is_finite() && k > 0.0) {
+                            break 'run End::Plain(Status::Failed, StopReason::KappaNotPositive);
+                        }
+                        delta_rate = Some(s.target_ay_rate_mps3 / k);
+                        stage = if s.ramp_from_step {
+                            Stage::WaitRamp {
+                                delta: s.step_delta_rad,
+                            }
+                        } else {
+                            Stage::Return { start: o.i }
+                        };
+                        continue;
+                    }
+                },
+                Stage::Return { start } => {
+                    if o.settled
+                        && o.i - *start > n.ret.saturating_sub(n.read)
+                        && o.ay_vf < s.step_return_ay_mps2
+                    {
+                        stage = Stage::WaitRamp { delta: 0.0 };
+                        continue;
+                    }
+                    break 0.0;
+                }
+                Stage::WaitRamp { delta } => {
+                    if o.settled && o.yaw_err_rate < s.ramp_start_yaw_err_rate {
+                        let rate = delta_rate.unwrap_or(0.0);
+                        stage = Stage::Ramp(Box::new(Ramp::new(*delta, rate, o.i, &n)));
+                        continue;
+                    }
+                    break *delta;
+                }
+                Stage::Ramp(r) => match r.sample(&o, s, &n) {
+                    Ok(d) => break d,
+                    Err(e) => {
+                        let Stage::Ramp(r) = std::mem::replace(&mut stage, Stage::Settle) else {
+                            unreachable!("the stage is the ramp")
+                        };
+                        break 'run End::Ramp(e, r);
+                    }
+                },
+            }
         };
-        // Strict: gates the start of the gain test and of the ramp.
-        let settled = within(s.settle_v_tol_mps, s.settle_ax_tol_mps2);
-        // Calm: what the gain test needs to go on (the step itself disturbs a_x a little).
-        let calm = within(s.step_test_v_tol_mps, s.step_test_ax_tol_mps2);
-
-        let active = wait_pid == 0 || i > wait_pid;
-        if active && speed_err.abs() > s.speed_loss_mps {
-            break if phase == Phase::Ramp {
-                (Status::Understeer, StopReason::SpeedLost, running_max)
-            } else {
-                (Status::Infeasible, StopReason::SpeedLost, None)
-            };
-        }
-        if i >= max_steps {
-            break match phase {
-                Phase::Settle | Phase::StepTest => {
-                    (Status::Infeasible, StopReason::TimeLimit, None)
-                }
-                _ => (Status::Failed, StopReason::TimeLimit, None),
-            };
-        }
-
-        // Steering logic of the current phase.
-        match phase {
-            Phase::Settle => {
-                delta = 0.0;
-                if settled {
-                    phase = Phase::StepTest;
-                    phase_start = i;
-                    ay_at_step_start = d.ay_vf;
-                }
-            }
-            // Restart: κ is only ever read on a settled, calm car.
-            Phase::StepTest if !calm => {
-                phase = Phase::Settle;
-                delta = 0.0;
-            }
-            _ => {}
-        }
-        if phase == Phase::StepTest {
-            let k = i - phase_start;
-            let steady =
-                s.step_steady_ay_rate_mps3 <= 0.0 || ay_rate.abs() < s.step_steady_ay_rate_mps3;
-            if !steady && k >= n_read + n_hold_max {
-                break (Status::Failed, StopReason::KappaNotSteady, None);
-            }
-            if k >= n_read && steady {
-                let measured = (d.ay_vf - ay_at_step_start) / s.step_delta_rad;
-                kappa = Some(measured);
-                if !(measured.is_finite() && measured > 0.0) {
-                    break (Status::Failed, StopReason::KappaNotPositive, None);
-                }
-                delta_rate = Some(s.target_ay_rate_mps3 / measured);
-                phase_start = i;
-                (phase, delta) = if s.ramp_from_step {
-                    (Phase::WaitRamp, s.step_delta_rad)
-                } else {
-                    (Phase::StepReturn, 0.0)
-                };
-            } else {
-                delta = s.step_delta_rad * ((k + 1).min(n_rise) as f64 / n_rise as f64);
-            }
-        }
-        if phase == Phase::StepReturn {
-            delta = 0.0;
-            if settled
-                && i - phase_start > n_return.saturating_sub(n_read)
-                && d.ay_vf < s.step_return_ay_mps2
-            {
-                phase = Phase::WaitRamp;
-            }
-        }
-        if phase == Phase::WaitRamp && settled && yaw_err_rate < s.ramp_start_yaw_err_rate {
-            phase = Phase::Ramp;
-            no_increase = 0;
-        }
-        if phase == Phase::Ramp {
-            let here = LimitSample {
-                ay_vf: d.ay_vf,
-                ay_body: out.a_y_mps2,
-                q: d.q,
-            };
-            if running_max.is_none_or(|m| here.ay_vf > m.ay_vf) {
-                running_max = Some(here);
-            }
-            if yaw_err_rate < s.yaw_err_rate_stable {
-                last_stable = Some(here);
-            }
-            if yaw_err > s.yaw_err_max || yaw_err_rate > s.yaw_err_rate_detect {
-                break match last_stable {
-                    Some(ls) => (Status::Oversteer, StopReason::Instability, Some(ls)),
-                    None => (Status::Failed, StopReason::NoStableSample, None),
-                };
-            }
-            match prev {
-                Some(p) if out.a_y_mps2 > p.ay => no_increase = 0,
-                _ => no_increase += 1,
-            }
-            if no_increase > n_no_increase {
-                break (Status::Understeer, StopReason::PeakFound, running_max);
-            }
-            if delta > s.delta_max_rad {
-                break (Status::Understeer, StopReason::SteeringLimit, running_max);
-            }
-            delta += delta_rate.unwrap_or(0.0) * dt;
-        }
-
-        // Speed controller and inputs.
-        let torque = if active {
-            let bias = if s.pid_feedforward {
-                let base = *ff_base.get_or_insert(-mass * out.a_x_mps2 + fx_ext);
-                drive.torque_for_force(base - fx_ext, (r_front, r_rear))
-            } else {
-                0.0
-            };
-            pid.update(speed_err, dt, bias)
-        } else {
-            0.0
-        };
-        let steer = if active { delta } else { 0.0 };
-        model.set_inputs(&Inputs {
-            steering_rad: steer,
-            wheel_torque_nm: drive.split(torque),
-            ext_force_x_n: fx_ext,
-            ext_force_z_n: fz_ext,
-        });
-
-        if let Some(ts) = record.as_deref_mut() {
-            let sample = Sample {
-                t_s: i as f64 * dt,
-                phase,
-                delta_rad: steer,
-                v_mps: d.v,
-                ax_mps2: out.a_x_mps2,
-                ay_mps2: out.a_y_mps2,
-                yaw_rate_radps: out.yaw_rate_radps,
-                beta_rad: libm::atan(d.q),
-                torque_nm: torque,
-                ext_force_x_n: fx_ext,
-                ext_force_z_n: fz_ext,
-                yaw_err_radps: yaw_err,
-                yaw_err_rate_radps2: yaw_err_rate,
-            };
-            ts.push(model, sample, &mut signal_buf);
-        }
-
-        prev = Some(Previous {
-            v: d.v,
-            ay_vf: d.ay_vf,
-            ay: out.a_y_mps2,
-            ax: out.a_x_mps2,
-            yaw_err: yaw_err_sample,
-        });
-        model.step(dt);
-        steps += 1;
+        plant.actuate(&o, delta, stage.phase(), s, drive, rec.as_mut());
+        sent = (if o.active { delta } else { 0.0 }, o.ay_vf);
     };
-
-    let (status, stop_reason, limit) = outcome;
-    if let Some(ts) = record {
-        if let Some(last) = ts.samples.last_mut() {
-            last.phase = Phase::Stopped;
-        }
+    if let Some(last) = rec.as_mut().and_then(|r| r.series.samples.last_mut()) {
+        last.phase = Phase::Stopped;
     }
+
+    let mut steps = plant.steps;
+    let (status, stop_reason, limit, detail) = match end {
+        End::Plain(status, reason) => (status, reason, None, None),
+        End::Ramp(e, ramp) => {
+            let status = if e.unstable {
+                Status::Oversteer
+            } else {
+                Status::Understeer
+            };
+            let reason = match (e.limit, e.unstable) {
+                (None, true) => StopReason::NoStableSample,
+                _ => e.reason,
+            };
+            let clean = !e.unstable
+                && matches!(e.reason, StopReason::PeakFound | StopReason::SteeringLimit)
+                && e.limit
+                    .is_some_and(|l| l.yaw_err < s.clean_peak_yaw_err_radps);
+            let method = match s.scoring {
+                Scoring::Reference => LimitMethod::RampReference,
+                Scoring::LastStable if e.unstable => LimitMethod::RampLastStable,
+                Scoring::LastStable => LimitMethod::RampPeak,
+            };
+            let ramp_detail = |l: &LimitSample| LimitDetail {
+                method,
+                delta_rad: l.delta,
+                ramp_ay_corr_mps2: search::ay_corr(max0(l.ay_vf), l.q, target.ax_mps2),
+                ramp_delta_rad: l.delta,
+                bracket_rad: None,
+                fold: None,
+                holds: Vec::new(),
+            };
+            if !s.stability_search || clean || ramp.snaps.is_empty() {
+                let status = if e.limit.is_some() {
+                    status
+                } else {
+                    Status::Failed
+                };
+                (status, reason, e.limit, e.limit.as_ref().map(ramp_detail))
+            } else {
+                let cx = search::Ctx {
+                    s,
+                    drive,
+                    ax_target: target.ax_mps2,
+                    cancel,
+                };
+                let ramp_vf = e.limit.map_or(ramp.running_max_vf(), |l| l.ay_vf);
+                let holds = record.map(|ts| &mut ts.holds);
+                let found =
+                    search::search(&ramp.snaps, ramp.delta, ramp_vf, &cx, &mut steps, holds);
+                let mut detail = e.limit.as_ref().map(ramp_detail).unwrap_or(LimitDetail {
+                    method,
+                    delta_rad: f64::NAN,
+                    ramp_ay_corr_mps2: f64::NAN,
+                    ramp_delta_rad: f64::NAN,
+                    bracket_rad: None,
+                    fold: None,
+                    holds: Vec::new(),
+                });
+                detail.method = LimitMethod::StabilitySearch;
+                detail.bracket_rad = Some([found.bracket.0, found.bracket.1]);
+                detail.fold = None;
+                detail.holds = found.holds;
+                match (found.cancelled, found.best) {
+                    (true, _) => (Status::Failed, StopReason::Cancelled, None, Some(detail)),
+                    (false, None) => (
+                        Status::Failed,
+                        StopReason::NoSteadyState,
+                        None,
+                        Some(detail),
+                    ),
+                    (false, Some((best, q))) => {
+                        // The fold itself, where a fit through the steady holds below the
+                        // bracket's top places it within `hold.fold_max_share` above the
+                        // best hold; otherwise the best steady hold.
+                        let fold = found.fold_fit.filter(|f| {
+                            f.ay_vf >= best.ay_vf_mps2
+                                && f.ay_vf <= best.ay_vf_mps2 * (1.0 + s.hold.fold_max_share)
+                        });
+                        let l = match fold {
+                            Some(f) => {
+                                detail.fold = Some([f.delta, f.ay_vf]);
+                                let q = libm::tan(f.beta);
+                                LimitSample {
+                                    ay_vf: f.ay_vf,
+                                    ay_body: f.ay_vf * (1.0 + q * q).sqrt(),
+                                    q,
+                                    yaw_err: 0.0,
+                                    delta: f.delta,
+                                }
+                            }
+                            None => LimitSample {
+                                ay_vf: best.ay_vf_mps2,
+                                ay_body: best.ay_body_mps2,
+                                q,
+                                yaw_err: 0.0,
+                                delta: best.delta_rad,
+                            },
+                        };
+                        detail.delta_rad = l.delta;
+                        (status, reason, Some(l), Some(detail))
+                    }
+                }
+            }
+        }
+    };
+    *model = plant.model;
+
     let limit = if status.is_feasible() { limit } else { None };
     let limit = limit.map(|l| LimitSample {
-        ay_vf: crate::num::max0(l.ay_vf),
+        ay_vf: max0(l.ay_vf),
         ..l
-    });
-    let ay_corr = limit.map(|l| {
-        // sin β = q / √(1 + q²) with q = tan β: no trigonometric call needed.
-        let sin_beta = l.q / (1.0 + l.q * l.q).sqrt();
-        l.ay_vf - target.ax_mps2 * sin_beta
     });
     RunResult {
         target: *target,
-        status: if limit.is_none() && status.is_feasible() {
-            Status::Failed
-        } else {
-            status
-        },
+        status,
         stop_reason,
-        ay_corr_mps2: ay_corr,
+        ay_corr_mps2: limit.map(|l| search::ay_corr(l.ay_vf, l.q, target.ax_mps2)),
         ay_body_mps2: limit.map(|l| l.ay_body),
         ay_vf_mps2: limit.map(|l| l.ay_vf),
         beta_rad: limit.map(|l| libm::atan(l.q)),
         kappa_mps2_per_rad: kappa,
         delta_rate_radps: delta_rate,
         steps,
-        simulated_s: steps as f64 * dt,
+        simulated_s: steps as f64 * s.dt_s,
         adaptive: false,
+        limit: if status.is_feasible() {
+            detail
+        } else {
+            detail.filter(|d| !d.holds.is_empty())
+        },
     }
-}
-
-/// β-related signals from the outputs: v = √(v_x² + v_y²), tan β and a_y cosβ with
-/// cos(atan q) = 1/√(1 + q²).
-#[inline]
-fn derive(out: &crate::model::Outputs) -> Derived {
-    let v = (out.v_x_mps * out.v_x_mps + out.v_y_mps * out.v_y_mps).sqrt();
-    let q = if out.v_x_mps != 0.0 {
-        out.v_y_mps / out.v_x_mps
-    } else {
-        0.0
-    };
-    let ay_vf = out.a_y_mps2 / (1.0 + q * q).sqrt();
-    Derived { v, q, ay_vf }
 }

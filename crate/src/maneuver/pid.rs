@@ -14,6 +14,7 @@ pub struct SpeedPid {
     out_max: f64,
     integral: f64,
     last_error: Option<f64>,
+    anti_windup: bool,
 }
 
 impl SpeedPid {
@@ -27,6 +28,16 @@ impl SpeedPid {
             out_max,
             integral: 0.0,
             last_error: None,
+            anti_windup: true,
+        }
+    }
+
+    /// With `false`, the integral keeps accumulating while the output is clamped (the
+    /// reference's controller, `qss-procedure.md` §2).
+    pub fn with_anti_windup(self, anti_windup: bool) -> Self {
+        Self {
+            anti_windup,
+            ..self
         }
     }
 
@@ -40,7 +51,7 @@ impl SpeedPid {
         let raw = bias + self.kp * e + self.ki * integral + self.kd * derivative;
         let saturated_high = raw > self.out_max && e > 0.0;
         let saturated_low = raw < self.out_min && e < 0.0;
-        if !(saturated_high || saturated_low) {
+        if !self.anti_windup || !(saturated_high || saturated_low) {
             self.integral = integral;
         }
         let u = bias + self.kp * e + self.ki * self.integral + self.kd * derivative;

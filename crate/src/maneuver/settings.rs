@@ -124,6 +124,12 @@ pub struct ManeuverSettings {
     /// near straight running, e.g. under hard braking) leaves κ unmeasured and the run
     /// `failed`. 0 turns the check off (reference).
     pub step_steady_ay_rate_mps3: f64,
+    /// κ is read only once β has changed by less than this rate [rad/s] over each of the last
+    /// two moving-mean windows (gggv 1e-3; the response to Δδ is 1e-4 to 7e-3 rad), and
+    /// a_y cosβ by less than `step_steady_ay_rate_mps3` over each of them: a rate over one
+    /// window is zero at the turning point of a diverging response.
+    #[serde(default = "beta_rate")]
+    pub step_steady_beta_rate_radps: f64,
     /// Longest extension of the gain-test hold while waiting for a steady response [s] (3).
     pub step_hold_max_s: f64,
     /// After the gain test, the ramp continues from Δδ (gggv) instead of returning to 0 and
@@ -160,6 +166,113 @@ pub struct ManeuverSettings {
     /// 10 g): the run is `failed`, not `infeasible` (gggv; the reference has no such check
     /// and reports a diverging model as having lost its speed). 0 turns the check off.
     pub diverged_accel_mps2: f64,
+    /// The speed PID stops integrating while its output is clamped (gggv). The reference's
+    /// controller has no anti-windup (`qss-procedure.md` §2, a defect kept only in its preset).
+    #[serde(default = "yes")]
+    pub pid_anti_windup: bool,
+    /// The reference's brake split: each front wheel gets `brake_front_share`·T and each rear
+    /// wheel (1 − `brake_front_share`)·T of a braking torque T, so the braking torque is
+    /// doubled (`qss-procedure.md` §2, a defect kept only in the reference preset). gggv
+    /// (`false`) splits each axle's share half per wheel.
+    #[serde(default)]
+    pub brake_torque_per_wheel: bool,
+    /// How the ramp is scored (gggv: the last stable sample before the instability; the
+    /// reference: the running maximum unless the yaw error passed its limit).
+    #[serde(default)]
+    pub scoring: Scoring,
+    /// A limit sample whose yaw error e is below this [rad/s] is a clean, steady understeer
+    /// peak of the ramp (gggv 0.01; at a clean peak of the double-track model e is below
+    /// 0.001, at a passing state 0.04): the ramp's value stands. Any other end of the ramp is
+    /// checked by the stability search.
+    #[serde(default = "clean_peak")]
+    pub clean_peak_yaw_err_radps: f64,
+    /// Find the largest steady a_y of held steering angles where the ramp alone cannot be
+    /// trusted (gggv; `search.rs`). The reference has no such search.
+    #[serde(default = "yes")]
+    pub stability_search: bool,
+    /// Settings of the held-steering tests of the stability search.
+    #[serde(default)]
+    pub hold: HoldSettings,
+}
+
+/// How the ramp's samples make the result.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scoring {
+    /// gggv: the ramp stops when e > `yaw_err_max` or ė > `yaw_err_rate_detect`, and the
+    /// limit is the last sample with ė < `yaw_err_rate_stable` (oversteer); at an understeer
+    /// peak the running maximum of a_y cosβ.
+    #[default]
+    LastStable,
+    /// The reference (`qss-procedure.md` §3, step 5): the ramp stops on ė alone; the run is
+    /// flagged oversteer if e > `yaw_err_max` at some ramp sample, and its limit is then the
+    /// last sample at or before the first such one with ė < `yaw_err_rate_stable`; otherwise
+    /// the limit is the running maximum of a_y cosβ over the ramp.
+    Reference,
+}
+
+/// The held-steering test (`search.rs`): the steering moves from a saved ramp state to δ and
+/// is held; block means of a_y cosβ and β decide whether the car is steady there.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HoldSettings {
+    /// Time over which the steering moves from the saved state's δ to the held δ [s].
+    pub move_s: f64,
+    /// Length of the blocks whose means are compared [s].
+    pub block_s: f64,
+    /// Steady when the change of a_y cosβ from block to block, and what is left of it
+    /// when the changes shrink geometrically (Aitken's Δ²), are both below this [m/s²].
+    pub ay_tol_mps2: f64,
+    /// The same for β [rad].
+    pub beta_tol_rad: f64,
+    /// Leaving when β has moved this far from where the hold started [rad].
+    pub leave_beta_rad: f64,
+    /// Leaving when a_y cosβ has fallen this share below the hold's largest value (a jump
+    /// to another steady state), or risen to twice its start value (a spin).
+    pub leave_ay_share: f64,
+    /// Longest hold [s]; a hold still undecided then counts as not steady.
+    pub max_s: f64,
+    /// The search stops when the best steady a_y cosβ is within this share of the fold
+    /// value fitted to the steady holds (a_y ≈ a_f − c·√(δ_f − δ)).
+    pub ay_rel_tol: f64,
+    /// The search stops when the bracket of δ is narrower than this share of δ.
+    pub delta_rel_tol: f64,
+    /// Most held-steering tests per run.
+    pub max_holds: usize,
+    /// The limit is the fold fitted through the three steady holds below the bracket's top
+    /// (a cosβ = a_f − c·√(δ_f − δ), δ_f within the bracket) when that fold lies at most this
+    /// share above the best steady hold; otherwise the best steady hold itself.
+    pub fold_max_share: f64,
+}
+
+impl Default for HoldSettings {
+    fn default() -> Self {
+        Self {
+            move_s: 0.5,
+            block_s: 0.25,
+            ay_tol_mps2: 0.002,
+            beta_tol_rad: 2e-4,
+            leave_beta_rad: 0.05,
+            leave_ay_share: 0.25,
+            max_s: 30.0,
+            ay_rel_tol: 0.01,
+            delta_rel_tol: 5e-4,
+            max_holds: 16,
+            fold_max_share: 0.02,
+        }
+    }
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn beta_rate() -> f64 {
+    1e-3
+}
+
+fn clean_peak() -> f64 {
+    0.01
 }
 
 impl Default for ManeuverSettings {
@@ -176,6 +289,10 @@ impl Default for ManeuverSettings {
             step_steady_ay_rate_mps3: 0.05,
             diverged_accel_mps2: 100.0,
             ramp_from_step: true,
+            pid_anti_windup: true,
+            brake_torque_per_wheel: false,
+            scoring: Scoring::LastStable,
+            stability_search: true,
             ..Self::reference()
         }
     }
@@ -207,6 +324,7 @@ impl ManeuverSettings {
             step_rise_s: 1.5,
             step_read_s: 3.0,
             step_steady_ay_rate_mps3: 0.0,
+            step_steady_beta_rate_radps: beta_rate(),
             step_hold_max_s: 3.0,
             ramp_from_step: false,
             step_return_s: 6.0,
@@ -221,6 +339,12 @@ impl ManeuverSettings {
             speed_loss_mps: 5.0,
             t_max_s: 300.0,
             diverged_accel_mps2: 0.0,
+            pid_anti_windup: false,
+            brake_torque_per_wheel: true,
+            scoring: Scoring::Reference,
+            clean_peak_yaw_err_radps: clean_peak(),
+            stability_search: false,
+            hold: HoldSettings::default(),
         }
     }
 
@@ -272,6 +396,10 @@ impl ManeuverSettings {
         }
         nn("step_steady_ay_rate_mps3", self.step_steady_ay_rate_mps3)?;
         nn("step_hold_max_s", self.step_hold_max_s)?;
+        p(
+            "step_steady_beta_rate_radps",
+            self.step_steady_beta_rate_radps,
+        )?;
         nn("step_return_s", self.step_return_s)?;
         p("step_return_ay_mps2", self.step_return_ay_mps2)?;
         p("target_ay_rate_mps3", self.target_ay_rate_mps3)?;
@@ -284,14 +412,15 @@ impl ManeuverSettings {
         p("speed_loss_mps", self.speed_loss_mps)?;
         error::within("maneuver.t_max_s", self.t_max_s, 1.0, 3600.0)?;
         nn("diverged_accel_mps2", self.diverged_accel_mps2)?;
-        Ok(())
+        nn("clean_peak_yaw_err_radps", self.clean_peak_yaw_err_radps)?;
+        self.hold.validate()
     }
 
     /// Steps over which the external forces of `target` ramp in.
     pub(crate) fn ext_force_ramp_steps(&self, ax_mps2: f64, gz_mps2: f64) -> u64 {
         let full = self.steps(self.ext_force_ramp_s);
         if self.ext_force_ramp_rate_mps3 > 0.0 {
-            let emulated = ax_mps2.abs().max((gz_mps2 - crate::maneuver::G_MPS2).abs());
+            let emulated = ax_mps2.abs().max((gz_mps2 - crate::model::G_MPS2).abs());
             self.steps(emulated / self.ext_force_ramp_rate_mps3)
                 .min(full)
         } else {
@@ -303,6 +432,36 @@ impl ManeuverSettings {
     /// in the reference); the small tolerance keeps exact multiples such as 0.1 / 0.004 at 25.
     pub(crate) fn steps(&self, seconds: f64) -> u64 {
         libm::ceil(seconds / self.dt_s - 1e-9) as u64
+    }
+}
+
+impl HoldSettings {
+    /// Checks every field; the error names it (`maneuver.hold.<field>`).
+    pub fn validate(&self) -> Result<()> {
+        let p = |n: &str, v| error::positive(&format!("maneuver.hold.{n}"), v);
+        error::non_negative("maneuver.hold.move_s", self.move_s)?;
+        p("block_s", self.block_s)?;
+        p("ay_tol_mps2", self.ay_tol_mps2)?;
+        p("beta_tol_rad", self.beta_tol_rad)?;
+        p("leave_beta_rad", self.leave_beta_rad)?;
+        p("leave_ay_share", self.leave_ay_share)?;
+        p("max_s", self.max_s)?;
+        p("ay_rel_tol", self.ay_rel_tol)?;
+        p("delta_rel_tol", self.delta_rel_tol)?;
+        error::within(
+            "maneuver.hold.fold_max_share",
+            self.fold_max_share,
+            0.0,
+            0.1,
+        )?;
+        if !(1..=64).contains(&self.max_holds) {
+            return Err(Error::invalid(
+                "maneuver.hold.max_holds",
+                self.max_holds,
+                "must be an integer in 1..=64",
+            ));
+        }
+        Ok(())
     }
 }
 

@@ -10,6 +10,10 @@ pub mod validation;
 pub use ocd::{OcdModel, OcdParams};
 pub use validation::{PointMassValidation, ValidationParams};
 
+/// Gravity of the model frame [m/s²], the one constant every model and the driver share:
+/// the driver's F_z,ext emulates g̃ − `G_MPS2`.
+pub const G_MPS2: f64 = 9.81;
+
 /// Wheel order used everywhere: front-left, front-right, rear-left, rear-right.
 pub const WHEELS: [&str; 4] = ["FL", "FR", "RL", "RR"];
 
@@ -98,8 +102,9 @@ pub struct InitialState {
 ///
 /// `step` cannot fail; a model that diverges reports non-finite outputs and the driver marks
 /// the run as failed. Implementations keep all their memory in `self`, so two runs never share
-/// state.
-pub trait VehicleModel {
+/// state. Models are `Clone`: a clone is a saved state, from which the stability search holds
+/// the steering (nothing else of the model is read).
+pub trait VehicleModel: Clone {
     /// Total mass m [kg], used for the external forces.
     fn mass_kg(&self) -> f64;
     /// Rolling radii (front, rear) [m], used to initialise the wheel speeds.

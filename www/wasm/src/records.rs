@@ -46,6 +46,7 @@ pub fn phase_code(p: Phase) -> u8 {
         Phase::WaitRamp => 3,
         Phase::Ramp => 4,
         Phase::Stopped => 5,
+        Phase::Hold => 6,
     }
 }
 

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand};
 use gggv::export::{self, Summary};
-use gggv::maneuver::{Procedure, RunResult, Target, TimeSeries};
+use gggv::maneuver::{LimitMethod, Procedure, RunResult, Target, TimeSeries, Verdict};
 use gggv::model::OcdParams;
 use gggv::setup::{ModelKind, Range, Setup, OCD_FILE};
 use gggv::sweep::{self, Hooks};
@@ -411,7 +411,20 @@ fn cmd_run(a: RunArgs) -> Result<(), String> {
     warn_about_step(&setup, target.v_mps, target.gz_mps2);
     prepare_out(&a.common.out)?;
     let (result, ts) = sweep::run_single(&setup, &target).map_err(err)?;
-    write(&a.common.out, "timeseries.csv", &timeseries_csv(&ts))?;
+    write(&a.common.out, "timeseries.csv", &timeseries_csv(&ts, None))?;
+    if !ts.holds.is_empty() {
+        let mut all = String::new();
+        for (k, h) in ts.holds.iter().enumerate() {
+            let csv = timeseries_csv(h, Some(k + 1));
+            // One header for all holds.
+            all.push_str(if k == 0 {
+                &csv
+            } else {
+                &csv[csv.find('\n').map_or(0, |n| n + 1)..]
+            });
+        }
+        write(&a.common.out, "holds.csv", &all)?;
+    }
     print_run(&result);
     Ok(())
 }
@@ -444,12 +457,56 @@ fn print_run(r: &RunResult) {
         opt(r.delta_rate_radps)
     );
     println!("  {} steps, {} s simulated", r.steps, r.simulated_s);
+    let Some(l) = &r.limit else { return };
+    let method = match l.method {
+        LimitMethod::RampPeak => {
+            "the ramp's a_y peak (a clean understeer peak: the car was steady there)"
+        }
+        LimitMethod::RampLastStable => "the ramp's last stable sample before the instability",
+        LimitMethod::RampReference => "the reference's scoring of the ramp",
+        LimitMethod::StabilitySearch => "the stability search (held-steering tests)",
+    };
+    println!("  limit from {method}, at δ = {} rad", l.delta_rad);
+    if l.method != LimitMethod::StabilitySearch {
+        return;
+    }
+    println!(
+        "  the ramp alone gave {} m/s² at δ = {} rad: it runs past the largest steady state",
+        l.ramp_ay_corr_mps2, l.ramp_delta_rad
+    );
+    if let Some([lo, hi]) = l.bracket_rad {
+        println!(
+            "  bracket: largest steady δ = {} rad, smallest not steady δ = {} rad",
+            opt(lo),
+            opt(hi)
+        );
+    }
+    if let Some([d, a]) = l.fold {
+        println!("  fold fitted to the steady holds: δ_f = {d} rad, a_y cosβ = {a} m/s²");
+    }
+    println!("  hold tests (written to holds.csv, column hold):");
+    for (k, h) in l.holds.iter().enumerate() {
+        println!(
+            "    {:>2}. δ = {:.7} rad  {:<9} a_y,corr = {:.4} m/s²  β = {:.5} rad  held {:.1} s",
+            k + 1,
+            h.delta_rad,
+            match h.verdict {
+                Verdict::Steady => "steady",
+                Verdict::Leaving => "leaving",
+                Verdict::Undecided => "undecided",
+            },
+            h.ay_corr_mps2,
+            h.beta_rad,
+            h.held_s
+        );
+    }
 }
 
 /// The time series as CSV: one row per step, model signals last.
-fn timeseries_csv(ts: &TimeSeries) -> String {
+fn timeseries_csv(ts: &TimeSeries, hold: Option<usize>) -> String {
     use std::fmt::Write as _;
-    let mut s = String::from(
+    let mut s = String::from(if hold.is_some() { "hold," } else { "" });
+    s.push_str(
         "t_s,phase,delta_rad,v_mps,ax_mps2,ay_mps2,yaw_rate_radps,beta_rad,torque_nm,ext_force_x_n,ext_force_z_n,yaw_err_radps,yaw_err_rate_radps2",
     );
     for n in &ts.signal_names {
@@ -459,6 +516,9 @@ fn timeseries_csv(ts: &TimeSeries) -> String {
     s.push('\n');
     let width = ts.signal_names.len();
     for (i, x) in ts.samples.iter().enumerate() {
+        if let Some(k) = hold {
+            let _ = write!(s, "{k},");
+        }
         let _ = write!(
             s,
             "{},{},{},{},{},{},{},{},{},{},{},{},{}",

@@ -4,7 +4,7 @@
 use super::params::DoubleTrackParams;
 
 /// Gravity in the dynamics [m/s²] (spec §4.1; a double, unlike the float32 output a_z).
-pub const G_MPS2: f64 = 9.81;
+pub use crate::model::G_MPS2;
 
 /// Mirror factor q_i: +1 left, −1 right (spec §4.5).
 pub const MIRROR: [f64; 4] = [1.0, -1.0, 1.0, -1.0];

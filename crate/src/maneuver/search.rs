@@ -1,0 +1,522 @@
+//! The stability search: the largest a_y the car holds with the steering held fixed.
+//!
+//! Where a car's limit is oversteer, its steady states end in a fold: just above the largest
+//! stable δ the car drifts for tens of seconds before it spins, with small yaw-error signals,
+//! so a ramp at any rate runs past the fold and counts a passing state (`qss-procedure.md`
+//! §6). Where the ramp cannot be trusted, the search holds the steering at chosen angles,
+//! each from a state saved during the ramp (or from the end of an earlier steady hold), and
+//! judges each hold steady or leaving ([`hold`]). The result is the largest a_y cosβ of a
+//! steady hold on the branch that grows from straight running.
+//!
+//! Near the fold δ_f the steady a_y rises as a_f − c·√(δ_f − δ) and holds there take long to
+//! decide, so plain bisection is costly. Once three steady holds are known, δ is fitted as a
+//! quadratic in a_y (the same law, solved for δ), whose vertex is the fold (δ_f, a_f); the
+//! next hold is placed where the fit puts a_y at (1 − tol/2)·a_f, and the search stops when a
+//! steady hold is within `hold.ay_rel_tol` of the fitted a_f, the bracket of δ is narrower
+//! than `hold.delta_rel_tol`, or `hold.max_holds` holds were made. Where the fit does not
+//! describe the holds (no fold in reach, or an a_y that falls before the car leaves), the
+//! next hold bisects the bracket or, past an interior maximum, is placed at the vertex of a
+//! parabola of a_y over δ.
+
+use std::sync::atomic::AtomicBool;
+
+use serde::{Deserialize, Serialize};
+
+use super::plant::{Observation, Plant, Recorder};
+use super::steady::Trend;
+use super::{DriveSettings, ManeuverSettings, Phase, StopReason, TimeSeries};
+use crate::model::VehicleModel;
+
+/// How a held-steering test ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// a_y cosβ and β stopped moving: the car holds this δ.
+    Steady,
+    /// The car left the state it started in: it spun, drifted away or jumped to another
+    /// state (β or a_y moved far, the yaw error passed its limit, the changes grew, the speed
+    /// was lost or the simulation diverged).
+    Leaving,
+    /// Neither within `hold.max_s`; counted as not steady.
+    Undecided,
+}
+
+/// One held-steering test.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HoldTest {
+    /// The held steering angle δ [rad].
+    pub delta_rad: f64,
+    /// How the hold ended.
+    pub verdict: Verdict,
+    /// a_y,corr = a_y cosβ − a_x sinβ at the hold's last sample [m/s²].
+    pub ay_corr_mps2: f64,
+    /// a_y cosβ at the last sample [m/s²].
+    pub ay_vf_mps2: f64,
+    /// Body a_y at the last sample [m/s²].
+    pub ay_body_mps2: f64,
+    /// β at the last sample [rad].
+    pub beta_rad: f64,
+    /// Time the steering was held, the move to δ included [s].
+    pub held_s: f64,
+    /// Model steps of the hold.
+    pub steps: u64,
+}
+
+/// What the search found.
+pub(super) struct Found {
+    /// The holds in the order they were made.
+    pub holds: Vec<HoldTest>,
+    /// The steady hold with the largest a_y,corr, and its tan β.
+    pub best: Option<(HoldTest, f64)>,
+    /// (largest steady δ, smallest not-steady δ).
+    pub bracket: (Option<f64>, Option<f64>),
+    /// The fold (δ_f, a_f cosβ) of the last fit, if one described the holds.
+    pub fold: Option<(f64, f64)>,
+    /// The fold at the top of the final bracket, fitted to the three steady holds nearest
+    /// below it ([`fold_fit`]).
+    pub fold_fit: Option<FoldFit>,
+    /// Set when the run was cancelled.
+    pub cancelled: bool,
+}
+
+/// A state saved during the ramp: the plant before the step that follows δ.
+#[derive(Clone, Debug)]
+pub(super) struct Snapshot<M> {
+    pub plant: Plant<M>,
+    /// The steering angle the model was under [rad].
+    pub delta: f64,
+    /// a_y cosβ of the last sample before it [m/s²].
+    pub ay_vf: f64,
+}
+
+/// The context every hold needs.
+pub(super) struct Ctx<'a> {
+    pub s: &'a ManeuverSettings,
+    pub drive: &'a DriveSettings,
+    pub ax_target: f64,
+    pub cancel: Option<&'a AtomicBool>,
+}
+
+/// a_y,corr of a sample: a_y cosβ − a_x sinβ, sin β = q / √(1 + q²).
+pub(super) fn ay_corr(ay_vf: f64, q: f64, ax: f64) -> f64 {
+    ay_vf - ax * (q / (1.0 + q * q).sqrt())
+}
+
+/// Holds δ = `delta` from `start` (whose model is under `delta_start`): the steering moves
+/// linearly to δ over `hold.move_s`, then stays. Returns the test and the plant at its end.
+pub(super) fn hold<M: VehicleModel>(
+    start: &Plant<M>,
+    delta_start: f64,
+    delta: f64,
+    cx: &Ctx<'_>,
+    record: Option<&mut TimeSeries>,
+) -> Result<(HoldTest, Plant<M>, f64), StopReason> {
+    let s = cx.s;
+    let h = &s.hold;
+    let mut plant = start.clone();
+    let n_move = s.steps(h.move_s);
+    let n_max = s.steps(h.max_s).max(n_move + 1);
+    let block = s.steps(h.block_s).max(1);
+    let mut t_ay = Trend::new(block);
+    let mut t_beta = Trend::new(block);
+    let mut streak = 0u32;
+    let i0 = plant.steps;
+    let mut rec = record.map(|series| {
+        series.signal_names = plant
+            .model
+            .signal_names()
+            .iter()
+            .map(|n| n.to_string())
+            .collect();
+        series.samples.clear();
+        series.signals.clear();
+        Recorder {
+            series,
+            i0,
+            t0_s: 0.0,
+        }
+    });
+    let mut origin: Option<(f64, f64)> = None; // (a_y cosβ, β) at the start
+    let mut a_peak = f64::MIN;
+    let mut k = 0u64;
+    let (verdict, last): (Verdict, Observation) = loop {
+        let o = match plant.observe(s, cx.cancel) {
+            Ok(o) => o,
+            Err(StopReason::Cancelled) => return Err(StopReason::Cancelled),
+            // A model that diverges under the held steering has left its state.
+            Err(_) => break (Verdict::Leaving, last_or_start(&plant)),
+        };
+        let beta = libm::atan(o.q);
+        let (a0, b0) = *origin.get_or_insert((o.ay_vf, beta));
+        a_peak = a_peak.max(o.ay_vf);
+        // A saved ramp state lags the steady state, so a_y may rise a good deal on its way
+        // there; a fall from the hold's own peak, or a doubling, is a jump or a spin.
+        let far = o.yaw_err > s.yaw_err_max
+            || (beta - b0).abs() > h.leave_beta_rad
+            || a_peak - o.ay_vf > h.leave_ay_share * a_peak.abs().max(1.0)
+            || o.ay_vf - a0 > a0.abs().max(1.0)
+            || (o.active && o.speed_err.abs() > s.speed_loss_mps);
+        if far {
+            break (Verdict::Leaving, o);
+        }
+        if k >= n_move && t_ay.push(o.ay_vf) {
+            t_beta.push(beta);
+            if t_ay.steady(h.ay_tol_mps2)
+                && t_beta.steady(h.beta_tol_rad)
+                && o.yaw_err < s.clean_peak_yaw_err_radps
+            {
+                break (Verdict::Steady, o);
+            }
+            // Growing changes a fifth of the steady tolerance are already a drift away.
+            if t_ay.accelerating(0.2 * h.ay_tol_mps2) || t_beta.accelerating(0.2 * h.beta_tol_rad) {
+                streak += 1;
+                if streak >= 2 {
+                    break (Verdict::Leaving, o);
+                }
+            } else {
+                streak = 0;
+            }
+        } else if k >= n_move {
+            t_beta.push(beta);
+        }
+        if k >= n_max {
+            break (Verdict::Undecided, o);
+        }
+        let d = if k + 1 >= n_move || n_move == 0 {
+            delta
+        } else {
+            delta_start + (delta - delta_start) * ((k + 1) as f64 / n_move as f64)
+        };
+        plant.actuate(&o, d, Phase::Hold, s, cx.drive, rec.as_mut());
+        k += 1;
+    };
+    let test = HoldTest {
+        delta_rad: delta,
+        verdict,
+        ay_corr_mps2: ay_corr(last.ay_vf, last.q, cx.ax_target),
+        ay_vf_mps2: last.ay_vf,
+        ay_body_mps2: last.out.a_y_mps2,
+        beta_rad: libm::atan(last.q),
+        held_s: (plant.steps - i0) as f64 * s.dt_s,
+        steps: plant.steps - i0,
+    };
+    Ok((test, plant, last.q))
+}
+
+/// An observation of a plant whose model no longer gives finite outputs: NaN values, so the
+/// hold's numbers show it.
+fn last_or_start<M: VehicleModel>(plant: &Plant<M>) -> Observation {
+    let mut o = Observation::nan(plant.steps);
+    o.out = plant.model.outputs();
+    o
+}
+
+/// The steady holds' end states, for the next hold to start from.
+struct Start<M> {
+    delta: f64,
+    plant: Plant<M>,
+}
+
+/// Runs the search over the ramp's saved states. `delta_end` is the steering angle the ramp
+/// ended at (taken as not steady until a hold says otherwise); `holds_record` receives each
+/// hold's time series.
+pub(super) fn search<M: VehicleModel>(
+    snaps: &[Snapshot<M>],
+    delta_end: f64,
+    ramp_ay_vf: f64,
+    cx: &Ctx<'_>,
+    steps: &mut u64,
+    mut holds_record: Option<&mut Vec<TimeSeries>>,
+) -> Found {
+    let h = &cx.s.hold;
+    let mut found = Found {
+        holds: Vec::new(),
+        best: None,
+        bracket: (None, None),
+        fold: None,
+        fold_fit: None,
+        cancelled: false,
+    };
+    if snaps.is_empty() {
+        return found;
+    }
+    // (δ, a_y cosβ) of the steady holds (and β), and the smallest not-steady δ.
+    let mut steady: Vec<(f64, f64)> = Vec::new();
+    let mut steady_beta: Vec<(f64, f64, f64)> = Vec::new();
+    let mut hi = delta_end.max(snaps[snaps.len() - 1].delta);
+    let mut hi_held = false;
+    // The smallest δ the car was seen to leave (an undecided hold is not steady, but may
+    // still lie below the fold).
+    let mut left = f64::INFINITY;
+    let mut starts: Vec<Start<M>> = Vec::new();
+    let d0 = snaps[0].delta;
+
+    // The first hold: where the ramp's a_y cosβ first reached 90 % of its limit value.
+    let first = snaps
+        .iter()
+        .find(|sn| sn.ay_vf >= 0.9 * ramp_ay_vf)
+        .map_or(0.5 * (d0 + hi), |sn| sn.delta);
+    let mut next = Some(first);
+
+    while let Some(delta) = next.take() {
+        if found.holds.len() >= h.max_holds {
+            break;
+        }
+        // Start from the latest saved state at or below δ: a steady hold's end or a ramp
+        // snapshot, whichever is nearer.
+        let snap = snaps
+            .iter()
+            .rev()
+            .find(|sn| sn.delta <= delta)
+            .unwrap_or(&snaps[0]);
+        let from_hold = starts
+            .iter()
+            .filter(|st| st.delta <= delta && st.delta > snap.delta)
+            .max_by(|a, b| a.delta.total_cmp(&b.delta));
+        let (plant, d_start) = match from_hold {
+            Some(st) => (&st.plant, st.delta),
+            None => (&snap.plant, snap.delta),
+        };
+        let mut series = holds_record.as_ref().map(|_| TimeSeries::default());
+        let (test, end, q) = match hold(plant, d_start, delta, cx, series.as_mut()) {
+            Ok(r) => r,
+            Err(_) => {
+                found.cancelled = true;
+                break;
+            }
+        };
+        *steps += test.steps;
+        if let (Some(all), Some(series)) = (holds_record.as_deref_mut(), series) {
+            all.push(series);
+        }
+        found.holds.push(test);
+        if test.verdict == Verdict::Steady {
+            steady.push((delta, test.ay_vf_mps2));
+            steady.sort_by(|a, b| a.0.total_cmp(&b.0));
+            steady_beta.push((delta, test.ay_vf_mps2, test.beta_rad));
+            steady_beta.sort_by(|a, b| a.0.total_cmp(&b.0));
+            if found
+                .best
+                .is_none_or(|(b, _)| test.ay_corr_mps2 > b.ay_corr_mps2)
+            {
+                found.best = Some((test, q));
+            }
+            starts.push(Start { delta, plant: end });
+        } else {
+            if delta < hi || !hi_held {
+                hi = delta.min(hi);
+                hi_held = true;
+            }
+            if test.verdict == Verdict::Leaving {
+                left = left.min(delta);
+            }
+        }
+        let lo = steady.last().map(|p| p.0);
+        found.bracket = (lo, hi_held.then_some(hi));
+        next = match lo {
+            // Nothing steady yet: halve the distance to the ramp's first saved state.
+            None => {
+                let d = 0.5 * (d0 + hi.min(delta));
+                (d > d0 * (1.0 + h.delta_rel_tol)).then_some(d)
+            }
+            Some(lo) => {
+                if hi - lo <= h.delta_rel_tol * hi {
+                    None
+                } else {
+                    let (proposal, fold) = propose(&steady, lo, hi, h.ay_rel_tol);
+                    found.fold = fold;
+                    let best_vf = steady.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+                    match (proposal, fold) {
+                        (_, Some((_, af))) if best_vf >= (1.0 - h.ay_rel_tol) * af => None,
+                        (p, _) => p,
+                    }
+                }
+            }
+        };
+    }
+    if hi_held && !found.cancelled {
+        found.fold_fit = fold_fit(&steady_beta, left.min(delta_end.max(hi)));
+    }
+    found
+}
+
+/// A fold fitted to steady holds: a cosβ = a_f − c·√(δ_f − δ), β = β_f − c_β·√(δ_f − δ).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct FoldFit {
+    pub delta: f64,
+    pub ay_vf: f64,
+    pub beta: f64,
+}
+
+/// The fold through the three steady holds (δ, a_y cosβ, β) nearest below the smallest
+/// not-steady δ `hi`: δ_f in [δ₃, hi] solves the ratio of the two changes of a, then a_f
+/// and β_f follow. `None` unless the three rise in a, as they do below a fold.
+pub(super) fn fold_fit(steady: &[(f64, f64, f64)], hi: f64) -> Option<FoldFit> {
+    let below: Vec<_> = steady.iter().copied().filter(|p| p.0 < hi).collect();
+    let [p1, p2, p3] = below.get(below.len().checked_sub(3)?..)? else {
+        return None;
+    };
+    if !(p1.1 < p2.1 && p2.1 < p3.1 && p1.0 < p2.0 && p2.0 < p3.0) {
+        return None;
+    }
+    let ratio = (p3.1 - p2.1) / (p2.1 - p1.1);
+    // g(δ_f) = √-law ratio − measured ratio; the law's ratio falls as δ_f rises.
+    let law = |df: f64| {
+        let (s1, s2, s3) = ((df - p1.0).sqrt(), (df - p2.0).sqrt(), (df - p3.0).sqrt());
+        (s2 - s3) / (s1 - s2)
+    };
+    let (mut a, mut b) = (p3.0, hi);
+    let df = if law(b) >= ratio {
+        b
+    } else if law(a) <= ratio {
+        a
+    } else {
+        for _ in 0..200 {
+            let m = 0.5 * (a + b);
+            if law(m) > ratio {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        0.5 * (a + b)
+    };
+    let (s2, s3) = ((df - p2.0).sqrt(), (df - p3.0).sqrt());
+    if s2 <= s3 {
+        return None;
+    }
+    let c = (p3.1 - p2.1) / (s2 - s3);
+    let c_beta = (p3.2 - p2.2) / (s2 - s3);
+    let fit = FoldFit {
+        delta: df,
+        ay_vf: p3.1 + c * s3,
+        beta: p3.2 + c_beta * s3,
+    };
+    (fit.ay_vf.is_finite() && fit.beta.is_finite()).then_some(fit)
+}
+
+/// The next δ to hold within (lo, hi) given the steady holds (sorted by δ), and the fold
+/// the fit puts there.
+fn propose(
+    steady: &[(f64, f64)],
+    lo: f64,
+    hi: f64,
+    ay_rel_tol: f64,
+) -> (Option<f64>, Option<(f64, f64)>) {
+    let bisect = Some(0.5 * (lo + hi));
+    let n = steady.len();
+    if n < 3 {
+        // Two points cannot place a fold: bisect, but closer to the top, where a fold's
+        // gain is.
+        return (Some(lo + 0.5 * (hi - lo)), None);
+    }
+    let top = &steady[n - 3..];
+    let best = steady
+        .iter()
+        .copied()
+        .fold((f64::NAN, f64::MIN), |m, p| if p.1 > m.1 { p } else { m });
+    if best.0 < lo {
+        // a_y fell before the car left: an interior maximum. Parabola of a_y over δ through
+        // the three points around the best one.
+        let i = steady.iter().position(|p| p.0 == best.0).unwrap_or(0);
+        if i > 0 && i + 1 < n {
+            if let Some(v) = vertex(steady[i - 1], steady[i], steady[i + 1]) {
+                if v > steady[i - 1].0 && v < steady[i + 1].0 && (v - best.0).abs() > 1e-12 {
+                    return (Some(v), None);
+                }
+            }
+        }
+        return (bisect, None);
+    }
+    // δ as a quadratic in a: δ = δ_f + p₂ (a − a_f)², p₂ < 0 at a fold.
+    let swapped = [
+        (top[0].1, top[0].0),
+        (top[1].1, top[1].0),
+        (top[2].1, top[2].0),
+    ];
+    if let Some((af, df, p2)) = parabola(swapped[0], swapped[1], swapped[2]) {
+        let a_max = top.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        if p2 < 0.0 && af > a_max && df > lo && df <= hi {
+            let target = df + p2 * (0.5 * ay_rel_tol * af).powi(2);
+            let d = if target > lo && target < hi {
+                target
+            } else {
+                0.5 * (lo + hi)
+            };
+            return (Some(d), Some((df, af)));
+        }
+    }
+    (bisect, None)
+}
+
+/// The parabola y = c + p (x − x_v)² through three points: (x_v, c, p).
+fn parabola(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> Option<(f64, f64, f64)> {
+    let (x0, y0) = a;
+    let (x1, y1) = b;
+    let (x2, y2) = c;
+    let d01 = (y1 - y0) / (x1 - x0);
+    let d12 = (y2 - y1) / (x2 - x1);
+    let p = (d12 - d01) / (x2 - x0);
+    if !(p.is_finite() && p != 0.0) {
+        return None;
+    }
+    // y = y0 + d01 (x − x0) + p (x − x0)(x − x1).
+    let xv = 0.5 * (x0 + x1) - d01 / (2.0 * p);
+    let yv = y0 + d01 * (xv - x0) + p * (xv - x0) * (xv - x1);
+    (xv.is_finite() && yv.is_finite()).then_some((xv, yv, p))
+}
+
+/// The x of the vertex of the parabola through three points.
+fn vertex(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> Option<f64> {
+    parabola(a, b, c).map(|(x, _, _)| x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fit_finds_a_square_root_fold() {
+        // a = 7.3 − 40·√(0.0168 − δ): δ = 0.0168 − (7.3 − a)²/1600.
+        let a = |d: f64| 7.3 - 40.0 * (0.0168 - d).sqrt();
+        let pts: Vec<(f64, f64)> = [0.0160, 0.0164, 0.0166]
+            .iter()
+            .map(|&d| (d, a(d)))
+            .collect();
+        let (next, fold) = propose(&pts, 0.0166, 0.0172, 0.005);
+        let (df, af) = fold.unwrap();
+        assert!(
+            (df - 0.0168).abs() < 1e-12 && (af - 7.3).abs() < 1e-9,
+            "{df} {af}"
+        );
+        // The next hold is where a = (1 − 0.0025)·a_f.
+        let d = next.unwrap();
+        assert!((a(d) - 0.9975 * 7.3).abs() < 1e-9, "{}", a(d));
+    }
+
+    #[test]
+    fn the_fold_fit_recovers_a_square_root_law() {
+        let law = |d: f64| {
+            (
+                7.3 - 40.0 * (0.0168 - d).sqrt(),
+                -0.03 + 0.5 * (0.0168 - d).sqrt(),
+            )
+        };
+        let pts: Vec<_> = [0.0166, 0.01675, 0.01679]
+            .iter()
+            .map(|&d| (d, law(d).0, law(d).1))
+            .collect();
+        let f = fold_fit(&pts, 0.01681).unwrap();
+        assert!((f.delta - 0.0168).abs() < 1e-12, "{f:?}");
+        assert!(
+            (f.ay_vf - 7.3).abs() < 1e-9 && (f.beta + 0.03).abs() < 1e-10,
+            "{f:?}"
+        );
+    }
+
+    #[test]
+    fn parabola_vertex() {
+        let (x, y, p) = parabola((0.0, 1.0), (1.0, 0.0), (2.0, 1.0)).unwrap();
+        assert_eq!((x, y, p), (1.0, 0.0, 1.0));
+    }
+}
