@@ -28,6 +28,17 @@ pub fn linspace(min: f64, max: f64, count: usize) -> Vec<f64> {
     }
 }
 
+/// Value `i` of [`linspace`]`(min, max, count)` without building the others (the same bits).
+pub fn linspace_value(min: f64, max: f64, count: usize, i: usize) -> f64 {
+    if count < 2 {
+        min
+    } else if i + 1 == count {
+        max
+    } else {
+        i as f64 * ((max - min) / (count - 1) as f64) + min
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -40,6 +51,21 @@ mod tests {
         // numpy.linspace(-30, 20, 50)[47] == 17.95918367346939
         assert_eq!(ax[47], 17.95918367346939);
         assert_eq!(ax[49], 20.0);
+    }
+
+    #[test]
+    fn linspace_value_is_linspace_elementwise() {
+        for (min, max, n) in [
+            (-30.0, 20.0, 50),
+            (-0.3, 0.6, 10),
+            (5.0, 5.0, 1),
+            (0.0, 1.0, 2),
+        ] {
+            let all = linspace(min, max, n);
+            for (i, x) in all.iter().enumerate() {
+                assert_eq!(linspace_value(min, max, n, i).to_bits(), x.to_bits());
+            }
+        }
     }
 
     #[test]

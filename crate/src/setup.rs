@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 use crate::maneuver::{DriveSettings, ManeuverSettings, Procedure};
 use crate::model::ocd::BUILTIN_NAMES as OCD_BUILTINS;
 use crate::model::{FrictionAxles, OcdParams, ValidationParams};
-use crate::num::linspace;
+use crate::num::{linspace, linspace_value};
 
 /// Largest grid a sweep accepts (runs).
 pub const MAX_RUNS: usize = 1_000_000;
@@ -333,14 +333,57 @@ impl Grid {
                 format!("at most {MAX_RUNS} runs per sweep"),
             )
         };
+        // Counted in u64 with checked products, without building the values: four counts of
+        // 65,536 make 2⁶⁴ runs (and two make 2³² on wasm32), which must not wrap to 0.
         if [self.gz, self.mu, self.v, self.ax]
             .iter()
             .any(|r| r.count > MAX_RUNS)
-            || self.values_unchecked().len() > MAX_RUNS
+            || self.run_count().is_none_or(|n| n > MAX_RUNS as u64)
         {
             return Err(too_big());
         }
         Ok(())
+    }
+
+    /// Number of runs of the cube (without adaptive probes), a_x = 0 included when it is
+    /// inserted; `None` if it does not fit in a u64. Counted from the ranges alone, so it is
+    /// cheap for any counts; meaningful for ranges that pass [`Range::validate`].
+    pub fn run_count(&self) -> Option<u64> {
+        [self.gz.count, self.mu.count, self.v.count, self.ax_count()]
+            .iter()
+            .try_fold(1u64, |n, &c| n.checked_mul(c as u64))
+    }
+
+    /// Number of a_x values: the range's count, plus one when a_x = 0 is inserted (exactly
+    /// when [`Grid::values`] inserts it, found by bisection over the monotone values).
+    fn ax_count(&self) -> usize {
+        let Range { min, max, count } = self.ax;
+        let inserts = self.insert_zero_ax
+            && match count {
+                0 => false,
+                1 => min > 0.0,
+                n => {
+                    // Values 0..n-1 are i·step + min (non-decreasing in i), the last is max.
+                    let at = |i: usize| linspace_value(min, max, n, i);
+                    let first_non_negative = {
+                        let (mut lo, mut hi) = (0, n - 1);
+                        while lo < hi {
+                            let mid = lo + (hi - lo) / 2;
+                            if at(mid) < 0.0 {
+                                lo = mid + 1;
+                            } else {
+                                hi = mid;
+                            }
+                        }
+                        lo
+                    };
+                    let has_zero =
+                        max == 0.0 || (first_non_negative < n - 1 && at(first_non_negative) == 0.0);
+                    let has_positive = max > 0.0 || at(n - 2) > 0.0;
+                    has_positive && !has_zero
+                }
+            };
+        count + usize::from(inserts)
     }
 
     /// The grid's values, after [`Grid::validate`].
@@ -717,6 +760,64 @@ mod tests {
             ..Grid::default()
         };
         assert!(g.validate().unwrap_err().to_string().contains("1000000"));
+    }
+
+    #[test]
+    fn run_counts_do_not_wrap_and_match_the_built_values() {
+        // 65,536⁴ = 2⁶⁴ runs wrapped to 0 (and panicked with overflow checks); 65,536² = 2³²
+        // wraps a 32-bit usize (wasm32). Both must be refused, naming the counts.
+        let n = 65_536;
+        let four = Grid {
+            gz: Range::new(9.0, 10.0, n),
+            mu: Range::new(0.5, 1.0, n),
+            v: Range::new(2.0, 3.0, n),
+            ax: Range::new(-1.0, 0.0, n),
+            ..Grid::default()
+        };
+        assert_eq!(four.run_count(), None);
+        let e = four.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("65536 x 65536 x 65536 x 65536") && e.contains("at most 1000000 runs"),
+            "{e}"
+        );
+        let two = Grid {
+            gz: Range::single(9.81),
+            mu: Range::single(1.0),
+            v: Range::new(2.0, 3.0, n),
+            ax: Range::new(-1.0, 0.0, n),
+            ..Grid::default()
+        };
+        assert_eq!(two.run_count(), Some(1 << 32));
+        let e = two.validate().unwrap_err().to_string();
+        assert!(e.contains("1 x 1 x 65536 x 65536"), "{e}");
+        // The count with the inserted a_x = 0 is the length of the built values.
+        for (min, max, count) in [
+            (-30.0, 20.0, 50),
+            (-3.0, 3.0, 7),
+            (-3.0, 3.0, 4),
+            (-3.0, -1.0, 3),
+            (0.0, 5.0, 6),
+            (-5.0, 0.0, 6),
+            (1.0, 5.0, 3),
+            (2.0, 2.0, 1),
+            (0.0, 0.0, 1),
+            (-2.0, -2.0, 1),
+            (-0.3, 0.6, 10),
+            (-0.1, 0.2, 4),
+            (-25.0, 15.0, 11),
+            (-1.0, 1.0, 65_536),
+            (-1.0, 1.0, 65_537),
+        ] {
+            for insert_zero_ax in [true, false] {
+                let g = Grid {
+                    ax: Range::new(min, max, count),
+                    insert_zero_ax,
+                    ..Grid::default()
+                };
+                let built = g.values_unchecked().len() as u64;
+                assert_eq!(g.run_count(), Some(built), "{min}:{max}:{count}");
+            }
+        }
     }
 
     #[test]

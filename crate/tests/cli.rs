@@ -223,6 +223,25 @@ fn bad_input_is_refused_with_exit_code_2_naming_the_field() {
         sweep(&["--v", "10:90:1000", "--ax", "-30:20:1001"]),
         &["grid", "at most 1000000 runs"],
     );
+    // 65,536⁴ = 2⁶⁴ runs once wrapped to "0 runs" and exit 0 (a panic with overflow checks).
+    check(
+        sweep(&[
+            "--v",
+            "2:3:65536",
+            "--gz",
+            "9:10:65536",
+            "--ax",
+            "-1:0:65536",
+            "--mu",
+            "0.5:1:65536",
+        ]),
+        &[
+            "grid",
+            "65536 x 65536 x 65536 x 65536",
+            "at most 1000000 runs",
+        ],
+    );
+    assert!(!out.exists(), "a refused sweep writes nothing");
     check(sweep(&["--threads", "0"]), &["--threads"]);
     assert_refused(
         &["sweep", "--model", "warp-drive", "--out", o],
