@@ -243,10 +243,16 @@ impl PreparedModel {
 }
 
 impl PreparedModel {
-    /// Steps a fresh copy `steps` times from straight driving at the target's speed with no
-    /// inputs: a plain cost measurement for `gggv bench`, independent of the manoeuvre.
-    pub fn step_plainly(&self, target: &Target, dt_s: f64, steps: usize) {
-        fn go<M: VehicleModel + Clone>(proto: &M, v: f64, dt: f64, steps: usize) {
+    /// Steps a fresh copy `steps` times by `dt_s` from straight driving at the target's speed
+    /// with no inputs: a plain cost measurement for `gggv bench` and the page, independent of
+    /// the manoeuvre. Returns the outputs after the last step (non-finite if it diverged).
+    pub fn step_plainly(&self, target: &Target, dt_s: f64, steps: usize) -> crate::model::Outputs {
+        fn go<M: VehicleModel + Clone>(
+            proto: &M,
+            v: f64,
+            dt: f64,
+            steps: usize,
+        ) -> crate::model::Outputs {
             let mut m = proto.clone();
             let (rf, rr) = m.rolling_radii_m();
             m.reset(&crate::model::InitialState {
@@ -256,7 +262,7 @@ impl PreparedModel {
             for _ in 0..steps {
                 m.step(dt);
             }
-            std::hint::black_box(m.outputs());
+            std::hint::black_box(m.outputs())
         }
         match self {
             PreparedModel::Validation(m) => go(m, target.v_mps, dt_s, steps),
