@@ -14,6 +14,52 @@ pub fn max0(x: f64) -> f64 {
     }
 }
 
+/// The largest of `init` and `values` by plain `>` comparisons (first of equals kept, NaN
+/// values skipped), so the sign of a zero does not depend on the target.
+pub fn max_of(init: f64, values: impl IntoIterator<Item = f64>) -> f64 {
+    values
+        .into_iter()
+        .fold(init, |m, v| if v > m { v } else { m })
+}
+
+/// The smallest of `init` and `values` by plain `<` comparisons (first of equals kept, NaN
+/// values skipped), so the sign of a zero does not depend on the target.
+pub fn min_of(init: f64, values: impl IntoIterator<Item = f64>) -> f64 {
+    values
+        .into_iter()
+        .fold(init, |m, v| if v < m { v } else { m })
+}
+
+/// (min, max) of `values` by [`min_of`] and [`max_of`]; (+∞, −∞) when there are none.
+pub fn extent(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    values
+        .into_iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (min_of(lo, [x]), max_of(hi, [x]))
+        })
+}
+
+/// `numpy.interp(x, xp, fp)`: linear interpolation over increasing `xp`, held constant
+/// outside it. The tumrt diamond fit reads ρ between the `alpha_list` angles with it, as the
+/// planners' fit does.
+pub fn interp(x: f64, xp: &[f64], fp: &[f64]) -> f64 {
+    let n = xp.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if x <= xp[0] {
+        return fp[0];
+    }
+    if x >= xp[n - 1] {
+        return fp[n - 1];
+    }
+    // First index with xp[k] > x; then xp[k − 1] <= x < xp[k].
+    let k = xp.partition_point(|&v| v <= x);
+    let (x0, x1, f0, f1) = (xp[k - 1], xp[k], fp[k - 1], fp[k]);
+    let slope = (f1 - f0) / (x1 - x0);
+    slope * (x - x0) + f0
+}
+
 /// `numpy.linspace(min, max, count)`: `min + i·step`, the last value exactly `max`.
 pub fn linspace(min: f64, max: f64, count: usize) -> Vec<f64> {
     match count {
@@ -66,6 +112,26 @@ mod tests {
                 assert_eq!(linspace_value(min, max, n, i).to_bits(), x.to_bits());
             }
         }
+    }
+
+    #[test]
+    fn interp_matches_numpy() {
+        let xp = [0.0, 1.0, 3.0];
+        let fp = [10.0, 20.0, 0.0];
+        assert_eq!(interp(-1.0, &xp, &fp), 10.0);
+        assert_eq!(interp(0.5, &xp, &fp), 15.0);
+        assert_eq!(interp(1.0, &xp, &fp), 20.0);
+        assert_eq!(interp(2.0, &xp, &fp), 10.0);
+        assert_eq!(interp(5.0, &xp, &fp), 0.0);
+    }
+
+    #[test]
+    fn min_and_max_of_keep_the_first_of_equal_zeros() {
+        assert!(max_of(0.0, [-0.0, -1.0]).is_sign_positive());
+        assert!(max_of(-0.0, [0.0]).is_sign_negative());
+        assert!(min_of(0.0, [-0.0]).is_sign_positive());
+        assert_eq!(max_of(0.0, [2.0, f64::NAN, 3.0]), 3.0);
+        assert_eq!(min_of(f64::INFINITY, [2.0, f64::NAN, -3.0]), -3.0);
     }
 
     #[test]

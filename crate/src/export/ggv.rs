@@ -43,6 +43,7 @@ use std::fmt::Write as _;
 
 use super::slices::{self, num, Frame};
 use crate::error::{Error, Result};
+use crate::num::max_of;
 use crate::sweep::SweepResult;
 
 /// The ggv file, relative to the export folder.
@@ -149,9 +150,7 @@ pub fn ggv(result: &SweepResult) -> Result<Ggv> {
                 last.0
             )));
         }
-        let ay_max = pts
-            .iter()
-            .fold(0.0, |m: f64, p| if p.1 > m { p.1 } else { m });
+        let ay_max = max_of(0.0, pts.iter().map(|p| p.1));
         let row = GgvRow {
             v_mps: v,
             ax_max_mps2: -first.0,

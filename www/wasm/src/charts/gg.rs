@@ -1,6 +1,7 @@
 //! The g-g slice: a_x over a_y for one (v, g̃, μ), mirrored to both sides, points by status;
 //! several speeds or friction scales overlaid in colours.
 
+use gggv::num::max_of;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -19,12 +20,11 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .iter()
         .filter(|r| same(r.gz, o.gz) && o.mus.iter().any(|&mu| same(r.mu, mu)))
         .collect();
-    let mu_max = o.mus.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let ay_max = slice
-        .iter()
-        .filter(|r| r.feasible())
-        .map(|r| r.ay)
-        .fold(o.circle.map_or(1.0, |c| c[0] * mu_max), f64::max);
+    let mu_max = max_of(f64::NEG_INFINITY, o.mus.iter().copied());
+    let ay_max = max_of(
+        o.circle.map_or(1.0, |c| c[0] * mu_max),
+        slice.iter().filter(|r| r.feasible()).map(|r| r.ay),
+    );
     let (ax_lo, ax_hi) = extent(slice.iter().map(|r| r.ax));
     let (x0, x1) = padded(-ay_max, ay_max);
     let (y0, y1) = padded(ax_lo, ax_hi);

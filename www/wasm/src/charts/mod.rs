@@ -150,14 +150,7 @@ pub(crate) fn finite_range(lo: f64, hi: f64) -> (f64, f64) {
     }
 }
 
-/// (min, max) of `values`; (+∞, −∞) when there are none.
-pub(crate) fn extent(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
-    values
-        .into_iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-            (lo.min(x), hi.max(x))
-        })
-}
+pub(crate) use gggv::num::extent;
 
 /// Margin added around a data range so markers are not cut.
 pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {

@@ -1,5 +1,6 @@
 //! The 3-D g-g-g-v view: the envelope of every speed at one g̃, in (a_y, a_x, v), rotatable.
 
+use gggv::num::max_of;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -15,11 +16,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
 ) -> DrawResult<()> {
     root.fill(&WHITE).map_err(draw_error)?;
     let slice: Vec<&RunPoint> = runs.iter().filter(|r| r.in_slice(o.gz, o.mu)).collect();
-    let ay = slice
-        .iter()
-        .filter(|r| r.feasible())
-        .map(|r| r.ay)
-        .fold(1.0, f64::max);
+    let ay = max_of(1.0, slice.iter().filter(|r| r.feasible()).map(|r| r.ay));
     let (ax0, ax1) = extent(slice.iter().map(|r| r.ax));
     let (v0, v1) = extent(slice.iter().map(|r| r.v));
     let (ax0, ax1) = finite_range(ax0, ax1);
