@@ -75,7 +75,7 @@ fn mu_sweep_is_identical_for_any_thread_count_and_round_trips() {
     assert_eq!(export::to_csv(&one), export::to_csv(&run(2)));
     assert_eq!(export::to_csv(&one), export::to_csv(&run(3)));
     let json = export::to_json(&one);
-    let back = export::from_json(&json).unwrap();
+    let back = export::from_json(&json, "gggv.json").unwrap();
     assert_eq!(back.grid.mu, one.grid.mu);
     assert!(back
         .runs

@@ -4,6 +4,7 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::{Error, Result};
 use crate::sweep::SweepResult;
 
 /// The exact header of `gggv.csv`.
@@ -125,22 +126,28 @@ pub fn to_json(result: &SweepResult) -> String {
     serde_json::to_string_pretty(&out).expect("a sweep result serialises")
 }
 
-/// Reads back the result of a `gggv.json` (checking its format tag and version).
-pub fn from_json(text: &str) -> Result<SweepResult, String> {
+/// Reads back the result of a `gggv.json` (checking its format tag and version);
+/// `source_name` (the file, for instance) goes into the error message.
+pub fn from_json(text: &str, source_name: &str) -> Result<SweepResult> {
+    let refuse = |message: String| Error::Config {
+        source_name: source_name.to_string(),
+        message,
+    };
     let value: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| format!("invalid JSON: {e}"))?;
+        serde_json::from_str(text).map_err(|e| refuse(format!("invalid JSON: {e}")))?;
     if value.get("format").and_then(|f| f.as_str()) != Some(JSON_FORMAT) {
-        return Err(format!(
+        return Err(refuse(format!(
             "not a gggv result (expected \"format\": \"{JSON_FORMAT}\")"
-        ));
+        )));
     }
     let version = value.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
     if version != u64::from(JSON_VERSION) {
-        return Err(format!(
+        return Err(refuse(format!(
             "gggv.json version {version} is not supported (this gggv reads version {JSON_VERSION})"
-        ));
+        )));
     }
-    serde_path_to_error::deserialize(value).map_err(|e| format!("{}: {}", e.path(), e.inner()))
+    serde_path_to_error::deserialize(value)
+        .map_err(|e| refuse(format!("{}: {}", e.path(), e.inner())))
 }
 
 #[cfg(test)]
@@ -157,8 +164,28 @@ mod tests {
         setup.grid.gz = Range::single(9.81);
         setup.grid.ax = Range::new(-30.0, 20.0, 50);
         let result = crate::sweep::run(&setup, &crate::sweep::Hooks::default()).unwrap();
-        let back = from_json(&to_json(&result)).unwrap();
+        let back = from_json(&to_json(&result), "gggv.json").unwrap();
         assert_eq!(back, result);
         assert_eq!(to_csv(&back), to_csv(&result));
+    }
+
+    #[test]
+    fn bad_json_is_the_crates_error_naming_the_source() {
+        for (text, why) in [
+            ("{", "invalid JSON"),
+            ("{\"format\": \"other\"}", "not a gggv result"),
+            (
+                &format!("{{\"format\": \"{JSON_FORMAT}\", \"version\": 999}}"),
+                "version 999 is not supported",
+            ),
+        ] {
+            let e = from_json(text, "old/gggv.json").unwrap_err();
+            assert!(matches!(e, Error::Config { .. }), "{e:?}");
+            let text = e.to_string();
+            assert!(
+                text.starts_with("cannot read old/gggv.json: ") && text.contains(why),
+                "{text}"
+            );
+        }
     }
 }

@@ -41,16 +41,17 @@ impl FrictionAxles {
 }
 
 impl std::str::FromStr for FrictionAxles {
-    type Err = String;
+    type Err = crate::Error;
 
-    fn from_str(s: &str) -> Result<Self, String> {
+    fn from_str(s: &str) -> crate::Result<Self> {
         match s {
             "both" => Ok(FrictionAxles::Both),
             "front" => Ok(FrictionAxles::Front),
             "rear" => Ok(FrictionAxles::Rear),
-            _ => Err(format!(
-                "unknown axles {s:?}: one of {}",
-                FrictionAxles::NAMES.join(", ")
+            _ => Err(crate::Error::invalid(
+                "axles",
+                format!("{s:?}"),
+                format!("allowed: {}", FrictionAxles::NAMES.join(", ")),
             )),
         }
     }

@@ -244,7 +244,7 @@ fn load_setup(c: &Common) -> Result<Setup, String> {
         setup.maneuver.dt_s = parse_number("--dt", dt)?;
     }
     if let Some(axles) = &c.mu_axles {
-        setup.grid.mu_axles = axles.parse()?;
+        setup.grid.mu_axles = axles.parse().map_err(err)?;
     }
     if !c.sets.is_empty() {
         setup = setup.with_overrides(&c.sets).map_err(err)?;
@@ -378,8 +378,7 @@ fn cmd_export(a: ExportArgs) -> Result<(), String> {
     let formats = parse_formats(&a.format)?;
     let text = std::fs::read_to_string(&a.result)
         .map_err(|e| format!("cannot read {}: {e}", a.result.display()))?;
-    let result =
-        export::from_json(&text).map_err(|e| format!("cannot read {}: {e}", a.result.display()))?;
+    let result = export::from_json(&text, &a.result.display().to_string()).map_err(err)?;
     prepare_out(&a.out)?;
     let files = export::write_exports(&result, &formats, &a.out).map_err(err)?;
     println!("wrote {} files under {}", files.len(), a.out.display());

@@ -3,6 +3,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
+use crate::error::{Error, Result};
 use crate::num::max0;
 
 /// The g-g envelope of one slice as the closed polygon described in the module docs.
@@ -17,9 +18,23 @@ pub struct Envelope {
 }
 
 impl Envelope {
-    /// Builds the envelope from feasible points (a_x, a_y) [m/s²] (any order, a_y ≥ 0).
-    /// On failure returns what is missing, for the caller's error message.
-    pub fn new(points: &[(f64, f64)]) -> std::result::Result<Self, &'static str> {
+    /// Builds the envelope from feasible points (a_x, a_y) [m/s²] (any order, a_y ≥ 0);
+    /// refuses points whose envelope does not enclose the origin, saying what is missing.
+    pub fn new(points: &[(f64, f64)]) -> Result<Self> {
+        Self::build(points).map_err(|why| {
+            Error::invalid(
+                "envelope",
+                format!("{} feasible points", points.len()),
+                format!(
+                    "{why}; it needs feasible points at some a_x < 0 and some a_x >= 0 with \
+                     a_y > 0 at a_x = 0"
+                ),
+            )
+        })
+    }
+
+    /// [`Envelope::new`], returning only what is missing, for the caller's error message.
+    pub(super) fn build(points: &[(f64, f64)]) -> std::result::Result<Self, &'static str> {
         let mut pts: Vec<(f64, f64)> = points
             .iter()
             .filter(|(x, y)| x.is_finite() && y.is_finite())
@@ -194,16 +209,19 @@ pub(super) mod tests {
 
     #[test]
     fn envelopes_that_miss_the_origin_are_refused() {
-        assert_eq!(Envelope::new(&[]), Err("it has no feasible run"));
-        assert!(Envelope::new(&[(0.0, 5.0), (3.0, 4.0)])
-            .unwrap_err()
-            .contains("braking"));
-        assert!(Envelope::new(&[(-3.0, 5.0), (-1.0, 4.0)])
-            .unwrap_err()
-            .contains("hold this speed"));
-        assert!(Envelope::new(&[(-3.0, 5.0), (0.0, 0.0), (2.0, 3.0)])
-            .unwrap_err()
-            .contains("origin"));
+        assert_eq!(Envelope::build(&[]), Err("it has no feasible run"));
+        for (points, why) in [
+            (&[][..], "it has no feasible run"),
+            (&[(0.0, 5.0), (3.0, 4.0)][..], "braking"),
+            (&[(-3.0, 5.0), (-1.0, 4.0)][..], "hold this speed"),
+            (&[(-3.0, 5.0), (0.0, 0.0), (2.0, 3.0)][..], "origin"),
+        ] {
+            assert!(Envelope::build(points).unwrap_err().contains(why));
+            let e = Envelope::new(points).unwrap_err();
+            assert!(matches!(e, Error::InvalidParameter { .. }), "{e:?}");
+            let text = e.to_string();
+            assert!(text.contains("envelope") && text.contains(why), "{text}");
+        }
     }
 
     #[test]

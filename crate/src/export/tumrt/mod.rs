@@ -192,7 +192,7 @@ pub fn polar_set(result: &SweepResult, frame: Frame) -> Result<PolarSet> {
     for i_v in 0..nv {
         for i_g in 0..ng {
             let points = slices::feasible_points(sl.slice(i_g, i_v), frame);
-            let env = Envelope::new(&points).map_err(|why| {
+            let env = Envelope::build(&points).map_err(|why| {
                 Error::invalid(
                     "tumrt slice",
                     format!(
