@@ -60,6 +60,11 @@ pub struct HoldTest {
     pub held_s: f64,
     /// Model steps of the hold.
     pub steps: u64,
+    /// A leaving hold that passed a bottleneck (its changes shrank to a minimum, then grew):
+    /// a_y cosβ at the slowest block [m/s²]. Just above a fold the car lingers at the fold's
+    /// a_y before it leaves, so this estimates the fold value from above the fold.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bottleneck_ay_vf_mps2: Option<f64>,
 }
 
 /// What the search found.
@@ -138,6 +143,8 @@ pub(super) fn hold<M: VehicleModel>(
     });
     let mut origin: Option<(f64, f64)> = None; // (a_y cosβ, β) at the start
     let mut a_peak = f64::MIN;
+    // (|change|, block mean, block) of the slowest block after the move.
+    let mut slowest: Option<(f64, f64, u64)> = None;
     let mut k = 0u64;
     let (verdict, last): (Verdict, Observation) = loop {
         let o = match plant.observe(s, cx.cancel) {
@@ -161,6 +168,12 @@ pub(super) fn hold<M: VehicleModel>(
         }
         if k >= n_move && t_ay.push(o.ay_vf) {
             t_beta.push(beta);
+            if t_ay.ready() {
+                let d = t_ay.changes().1.abs();
+                if slowest.is_none_or(|(m, _, _)| d < m) {
+                    slowest = Some((d, t_ay.last(), t_ay.blocks()));
+                }
+            }
             if t_ay.steady(h.ay_tol_mps2)
                 && t_beta.steady(h.beta_tol_rad)
                 && o.yaw_err < s.clean_peak_yaw_err_radps
@@ -190,9 +203,15 @@ pub(super) fn hold<M: VehicleModel>(
         plant.actuate(&o, d, Phase::Hold, s, cx.drive, rec.as_mut());
         k += 1;
     };
+    // A bottleneck: the slowest block neither the first nor the last, slow on the scale of
+    // the steady tolerance, and the hold left afterwards.
+    let bottleneck = slowest.filter(|&(d, _, b)| {
+        verdict == Verdict::Leaving && b > 3 && b + 1 < t_ay.blocks() && d < 5.0 * h.ay_tol_mps2
+    });
     let test = HoldTest {
         delta_rad: delta,
         verdict,
+        bottleneck_ay_vf_mps2: bottleneck.map(|(_, a, _)| a),
         ay_corr_mps2: ay_corr(last.ay_vf, last.q, cx.ax_target),
         ay_vf_mps2: last.ay_vf,
         ay_body_mps2: last.out.a_y_mps2,
@@ -248,6 +267,9 @@ pub(super) fn search<M: VehicleModel>(
     // The smallest δ the car was seen to leave (an undecided hold is not steady, but may
     // still lie below the fold).
     let mut left = f64::INFINITY;
+    let mut last_fit: Option<FoldFit> = None;
+    // The bottleneck a_y of the leaving hold at `left`.
+    let mut ghost: Option<f64> = None;
     let mut starts: Vec<Start<M>> = Vec::new();
     let d0 = snaps[0].delta;
 
@@ -307,35 +329,81 @@ pub(super) fn search<M: VehicleModel>(
                 hi = delta.min(hi);
                 hi_held = true;
             }
-            if test.verdict == Verdict::Leaving {
-                left = left.min(delta);
+            if test.verdict == Verdict::Leaving && delta < left {
+                left = delta;
+                ghost = test.bottleneck_ay_vf_mps2;
             }
         }
         let lo = steady.last().map(|p| p.0);
         found.bracket = (lo, hi_held.then_some(hi));
+        // The fold through the three steady holds nearest below the smallest δ the car left.
+        let fit = if hi_held {
+            fold_fit(&steady_beta, left.min(delta_end.max(hi)))
+        } else {
+            None
+        };
+        let best_vf = steady.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        // A fit is credible within `fold_max_share` of the best hold, and, where the car was
+        // seen lingering at the fold before it left, no more than `fit_rel_tol` above that.
+        let credible = fit.filter(|f| {
+            f.ay_vf <= best_vf * (1.0 + h.fold_max_share)
+                && ghost.is_none_or(|g| f.ay_vf <= g * (1.0 + h.fit_rel_tol))
+        });
         next = match lo {
             // Nothing steady yet: halve the distance to the ramp's first saved state.
             None => {
                 let d = 0.5 * (d0 + hi.min(delta));
                 (d > d0 * (1.0 + h.delta_rel_tol)).then_some(d)
             }
-            Some(lo) => {
-                if hi - lo <= h.delta_rel_tol * hi {
-                    None
+            Some(lo) if hi - lo <= h.delta_rel_tol * hi => None,
+            // Two fits in a row that agree, or a fit that agrees with the bottleneck of the car
+            // that left: the fold is known.
+            Some(_)
+                if credible.is_some_and(|f| {
+                    last_fit.is_some_and(|l: FoldFit| {
+                        (f.ay_vf - l.ay_vf).abs() <= h.fit_rel_tol * f.ay_vf
+                    }) || ghost.is_some_and(|g| (f.ay_vf - g).abs() <= h.fit_rel_tol * g)
+                }) =>
+            {
+                None
+            }
+            // A fit: the next hold three quarters of the way from the best hold to its fold,
+            // where a steady hold sharpens the fit most.
+            Some(lo) if credible.is_some() => {
+                let f = credible.unwrap_or(FoldFit {
+                    delta: hi,
+                    ay_vf: f64::NAN,
+                    beta: f64::NAN,
+                });
+                let d = lo + 0.75 * (f.delta - lo);
+                if d > lo && d < hi {
+                    Some(d)
                 } else {
-                    let (proposal, fold) = propose(&steady, lo, hi, h.ay_rel_tol);
-                    found.fold = fold;
-                    let best_vf = steady.iter().map(|p| p.1).fold(f64::MIN, f64::max);
-                    match (proposal, fold) {
-                        (_, Some((_, af))) if best_vf >= (1.0 - h.ay_rel_tol) * af => None,
-                        (p, _) => p,
-                    }
+                    Some(0.5 * (lo + hi))
+                }
+            }
+            Some(lo) => {
+                let (proposal, fold) = propose(&steady, lo, hi, h.ay_rel_tol);
+                found.fold = fold;
+                match (proposal, fold) {
+                    (_, Some((_, af))) if best_vf >= (1.0 - h.ay_rel_tol) * af => None,
+                    (p, _) => p,
                 }
             }
         };
+        if credible.is_some() {
+            last_fit = credible;
+        }
     }
     if hi_held && !found.cancelled {
-        found.fold_fit = fold_fit(&steady_beta, left.min(delta_end.max(hi)));
+        // The fold fit, never above the bottleneck of the car that left (when it is within
+        // `fit_rel_tol` below the fit; further below, the fit is not taken).
+        found.fold_fit =
+            fold_fit(&steady_beta, left.min(delta_end.max(hi))).and_then(|f| match ghost {
+                Some(g) if f.ay_vf > g * (1.0 + h.fit_rel_tol) => None,
+                Some(g) if f.ay_vf > g => Some(FoldFit { ay_vf: g, ..f }),
+                _ => Some(f),
+            });
     }
     found
 }

@@ -243,6 +243,15 @@ pub struct HoldSettings {
     /// (a cosβ = a_f − c·√(δ_f − δ), δ_f within the bracket) when that fold lies at most this
     /// share above the best steady hold; otherwise the best steady hold itself.
     pub fold_max_share: f64,
+    /// The search stops when two fold fits in a row, each after a new hold, agree within this
+    /// share of a_f, or a fit agrees this well with the a_y at which a car that left lingered
+    /// (its bottleneck); a fit more than this share above that bottleneck is not taken.
+    #[serde(default = "fit_rel_tol")]
+    pub fit_rel_tol: f64,
+}
+
+fn fit_rel_tol() -> f64 {
+    0.003
 }
 
 impl Default for HoldSettings {
@@ -258,7 +267,8 @@ impl Default for HoldSettings {
             ay_rel_tol: 0.01,
             delta_rel_tol: 5e-4,
             max_holds: 16,
-            fold_max_share: 0.02,
+            fold_max_share: 0.04,
+            fit_rel_tol: fit_rel_tol(),
         }
     }
 }

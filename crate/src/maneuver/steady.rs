@@ -56,6 +56,16 @@ impl Trend {
         (self.means[1] - self.means[0], self.means[2] - self.means[1])
     }
 
+    /// The mean of the last complete block.
+    pub fn last(&self) -> f64 {
+        self.means[2]
+    }
+
+    /// Complete blocks so far.
+    pub fn blocks(&self) -> u64 {
+        self.blocks
+    }
+
     /// How far the signal still moves if its changes keep shrinking as they did: |d₂| when
     /// they alternate in sign or d₁ is 0, |d₂|·ρ/(1 − ρ) for a shrink ratio ρ = d₂/d₁ in
     /// (0, 1), and ∞ when they do not shrink.
