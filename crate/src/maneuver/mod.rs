@@ -399,7 +399,12 @@ pub fn run<M: VehicleModel>(
                     GainStep::Fail(reason) => break 'run End::Plain(Status::Failed, reason),
                     GainStep::Measured(k) => {
                         kappa = Some(k);
-                        if !(k.is_finite() && k > 0.0) {
+                        // The reference ramps at whatever rate its κ gives, even a negative one.
+                        let usable = match s.scoring {
+                            Scoring::LastStable => k > 0.0,
+                            Scoring::Reference => k != 0.0,
+                        };
+                        if !(k.is_finite() && usable) {
                             break 'run End::Plain(Status::Failed, StopReason::KappaNotPositive);
                         }
                         delta_rate = Some(s.target_ay_rate_mps3 / k);

@@ -64,8 +64,12 @@ impl GainTest {
             return GainStep::Fail(StopReason::KappaNotSteady);
         }
         if k >= n.read && steady {
-            let measured = (o.ay_vf - self.ay_at_start) / s.step_delta_rad;
-            return GainStep::Measured(measured);
+            // gggv: the change of a_y over the step; the reference: a_y itself.
+            let base = match s.scoring {
+                Scoring::LastStable => self.ay_at_start,
+                Scoring::Reference => 0.0,
+            };
+            return GainStep::Measured((o.ay_vf - base) / s.step_delta_rad);
         }
         GainStep::Steer(s.step_delta_rad * ((k + 1).min(n.rise) as f64 / n.rise as f64))
     }

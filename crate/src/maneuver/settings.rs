@@ -207,7 +207,9 @@ pub enum Scoring {
     /// The reference (`qss-procedure.md` §3, step 5): the ramp stops on ė alone; the run is
     /// flagged oversteer if e > `yaw_err_max` at some ramp sample, and its limit is then the
     /// last sample at or before the first such one with ė < `yaw_err_rate_stable`; otherwise
-    /// the limit is the running maximum of a_y cosβ over the ramp.
+    /// the limit is the running maximum of a_y cosβ over the ramp. κ is read as a_y cosβ / Δδ
+    /// (not its change over the step), and a negative κ sets a negative ramp rate, as in the
+    /// reference.
     Reference,
 }
 
