@@ -3,7 +3,7 @@
 
 use gggv::export;
 use gggv::maneuver::{Status, Target};
-use gggv::setup::{ModelKind, Range, Setup};
+use gggv::setup::{Range, Setup};
 use gggv::sweep::{self, Hooks};
 
 fn mf52(dt: f64) -> Setup {
@@ -29,7 +29,7 @@ fn ay_at(setup: &Setup, gz: f64) -> f64 {
 #[test]
 fn mf52_single_run_matches_the_reference() {
     let setup = mf52(0.004);
-    assert_eq!(setup.model_kind().unwrap(), ModelKind::Ocd);
+    assert!(setup.model_entry().unwrap().is_ocd());
     assert_eq!(
         (setup.drive.rear_drive_share, setup.drive.brake_front_share),
         (1.0, 0.6)

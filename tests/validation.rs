@@ -69,7 +69,7 @@ fn single_run_at_40_mps_gives_sqrt_396() {
 
 #[test]
 fn reference_procedure_is_also_accurate_away_from_the_edges() {
-    let mut setup = Setup::defaults(gggv::setup::ModelKind::Validation, Procedure::Reference);
+    let mut setup = Setup::defaults(&gggv::registry::VALIDATION, Procedure::Reference);
     setup.grid.v = Range::single(40.0);
     setup.grid.gz = Range::single(9.81);
     setup.grid.ax = Range::new(-20.0, 10.0, 4);

@@ -2,7 +2,8 @@
 //!
 //! The pipeline, one module each:
 //!
-//! 1. [`setup`]: parameters, grid and manoeuvre settings, validated once;
+//! 1. [`setup`]: parameters, grid and manoeuvre settings, validated once; the model named
+//!    through [`registry`], one entry per model;
 //! 2. [`model`]: the black-box [`model::VehicleModel`] interface and the models behind it,
 //!    integrated by [`integrate`]'s Dormand–Prince step;
 //! 3. [`maneuver`]: one QSS ramp-steer run per (g̃, v, a_x);
@@ -31,6 +32,7 @@ pub mod integrate;
 pub mod maneuver;
 pub mod model;
 pub mod num;
+pub mod registry;
 pub mod setup;
 pub mod share;
 pub mod sweep;

@@ -9,79 +9,14 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::maneuver::{DriveSettings, ManeuverSettings, Procedure};
-use crate::model::ocd::BUILTIN_NAMES as OCD_BUILTINS;
 use crate::model::{FrictionAxles, OcdParams, ValidationParams};
 use crate::num::linspace;
+use crate::registry::{self, Entry, Params, Schema};
 
 /// Largest grid a sweep accepts (runs).
 pub const MAX_RUNS: usize = 1_000_000;
 
-/// The models gggv can sweep, by their `--model` names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ModelKind {
-    /// The force-constrained validation model with the analytic circle.
-    Validation,
-    /// The Open Car Dynamics double-track model: a built-in parameter set, or `ocd-file`
-    /// (parameters read from a file, all of them kept in the setup's `ocd.set`).
-    Ocd,
-}
-
-/// The model name of an OCD parameter set read from a file.
-pub const OCD_FILE: &str = "ocd-file";
-
-impl ModelKind {
-    /// Every built-in model name accepted by `--model` (besides a path to an OCD JSON file).
-    pub const NAMES: &'static [&'static str] = &[
-        "validation",
-        OCD_BUILTINS[0],
-        OCD_BUILTINS[1],
-        OCD_BUILTINS[2],
-        OCD_BUILTINS[3],
-    ];
-
-    /// Parses a `--model` name.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "validation" => Ok(ModelKind::Validation),
-            n if OCD_BUILTINS.contains(&n) || n == OCD_FILE => Ok(ModelKind::Ocd),
-            _ => Err(Error::invalid(
-                "model",
-                name,
-                format!(
-                    "allowed: {}, or the path of an OCD DOUBLE_TRACK .json file",
-                    Self::NAMES.join(", ")
-                ),
-            )),
-        }
-    }
-
-    /// The model's default integration step [s]: 4 ms for the validation model, 2 ms for the
-    /// double-track model (accurate to 80 m/s; see the README's step-size check).
-    pub fn default_dt_s(self) -> f64 {
-        match self {
-            ModelKind::Validation => 0.004,
-            ModelKind::Ocd => 0.002,
-        }
-    }
-
-    /// The manoeuvre defaults for this model: the procedure's preset with the model's step.
-    /// gggv starts the PID at once on the validation model, which has no start-up transient
-    /// (the 0.1 s coast of the reference only costs a speed error the PID must recover); the
-    /// double-track model keeps the 0.1 s, which its lagged wheel speeds need to settle.
-    pub fn maneuver_defaults(self, procedure: Procedure) -> ManeuverSettings {
-        let mut m = ManeuverSettings::preset(procedure, self.default_dt_s());
-        if procedure == Procedure::Gggv {
-            match self {
-                ModelKind::Validation => m.wait_pid_s = 0.0,
-                // F_x errors matter less at the double-track model's rounded envelope ends,
-                // and its tire and wheel modes settle slowly to the last digits: 1e-3 changes
-                // a_y,max by < 1e-6 relative against 1e-5 at a_x = 0, for 20 % fewer steps.
-                ModelKind::Ocd => m.settle_ax_tol_mps2 = 1e-3,
-            }
-        }
-        m
-    }
-}
+pub use crate::registry::OCD_FILE;
 
 /// A `linspace(min, max, count)` range.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -395,41 +330,63 @@ pub struct Setup {
 
 impl Default for Setup {
     fn default() -> Self {
-        Self::defaults(ModelKind::Validation, Procedure::Gggv)
+        Self::defaults(&registry::VALIDATION, Procedure::Gggv)
     }
 }
 
 impl Setup {
-    /// The defaults for a model and procedure (dt from the model).
-    pub fn defaults(kind: ModelKind, procedure: Procedure) -> Self {
-        let name = match kind {
-            ModelKind::Validation => "validation",
-            ModelKind::Ocd => OCD_BUILTINS[0],
-        };
-        Self::defaults_for(name, kind, procedure)
-    }
-
-    /// The defaults for the model called `name` (of kind `kind`).
-    pub fn defaults_for(name: &str, kind: ModelKind, procedure: Procedure) -> Self {
+    /// The defaults for a model and procedure (dt and manoeuvre settings from its entry).
+    pub fn defaults(model: &Entry, procedure: Procedure) -> Self {
         Self {
-            model: name.to_string(),
+            model: model.name.to_string(),
             validation: ValidationParams::default(),
             ocd: OcdSetup::default(),
             grid: Grid::default(),
-            maneuver: kind.maneuver_defaults(procedure),
+            maneuver: model.maneuver_defaults(procedure),
             drive: DriveSettings::default(),
         }
     }
 
-    /// The model this setup names.
-    pub fn model_kind(&self) -> Result<ModelKind> {
-        ModelKind::parse(&self.model)
+    /// The defaults for the model called `name` (see [`registry::MODELS`]).
+    pub fn for_model(name: &str, procedure: Procedure) -> Result<Self> {
+        Ok(Self::defaults(registry::find(name)?, procedure))
+    }
+
+    /// The registry entry of the model this setup names.
+    pub fn model_entry(&self) -> Result<&'static Entry> {
+        registry::find(&self.model)
+    }
+
+    /// The parameters of the setup's model, of the kind its entry names.
+    pub fn model_params(&self) -> Result<Params> {
+        Ok(match self.model_entry()?.schema {
+            Schema::Validation => Params::Validation(self.validation),
+            Schema::Ocd { .. } => Params::Ocd(Box::new(self.ocd_params()?)),
+        })
     }
 
     /// The OCD parameters this setup describes: the named built-in set with `ocd.set`
     /// applied, or (for `ocd-file`) `ocd.set` alone. Errors name the OCD key.
     pub fn ocd_params(&self) -> Result<OcdParams> {
-        if self.model == OCD_FILE {
+        let not_ocd = || {
+            Error::invalid(
+                "model",
+                &self.model,
+                format!(
+                    "an OCD model: {}",
+                    registry::listed()
+                        .filter(|e| e.is_ocd())
+                        .map(|e| e.name)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        };
+        let base = match self.model_entry()?.schema {
+            Schema::Ocd { base } => base,
+            Schema::Validation => return Err(not_ocd()),
+        };
+        let Some(base) = base else {
             let map = self
                 .ocd
                 .set
@@ -437,14 +394,8 @@ impl Setup {
                 .map(|(k, v)| (k.clone(), v.clone()))
                 .collect();
             return OcdParams::from_map(map);
-        }
-        let mut p = OcdParams::builtin(&self.model).ok_or_else(|| {
-            Error::invalid(
-                "model",
-                &self.model,
-                format!("allowed: {}", ModelKind::NAMES.join(", ")),
-            )
-        })?;
+        };
+        let mut p = OcdParams::builtin(base).ok_or_else(not_ocd)?;
         for (key, value) in &self.ocd.set {
             p.set(key, &value.to_string())?;
         }
@@ -453,20 +404,7 @@ impl Setup {
 
     /// Checks everything; the error names the first bad field.
     pub fn validate(&self) -> Result<()> {
-        match self.model_kind()? {
-            ModelKind::Validation => {
-                self.validation.validate()?;
-                if self.grid.mu_axles != FrictionAxles::Both {
-                    return Err(Error::invalid(
-                        "grid.mu_axles",
-                        format!("{:?}", self.grid.mu_axles).to_lowercase(),
-                        "the validation model has one force circle, so μ scales it whole: use \
-                         \"both\" (per-axle μ needs a double-track model)",
-                    ));
-                }
-            }
-            ModelKind::Ocd => self.ocd_params()?.validate()?,
-        }
+        self.model_params()?.validate(self.grid.mu_axles)?;
         self.grid.validate()?;
         self.maneuver.validate()?;
         self.drive.validate()
@@ -506,10 +444,10 @@ impl Setup {
             .and_then(|p| p.as_str())
             .map(|p| p.parse::<Procedure>())
             .transpose()?;
-        let kind = ModelKind::parse(model.or(file_model).unwrap_or("validation"))?;
+        let entry = registry::find(model.or(file_model).unwrap_or(registry::VALIDATION.name))?;
         let procedure = procedure.or(file_procedure).unwrap_or_default();
         let mut merged =
-            serde_json::to_value(Self::defaults(kind, procedure)).expect("a setup serialises");
+            serde_json::to_value(Self::defaults(entry, procedure)).expect("a setup serialises");
         merge(&mut merged, value);
         if let Some(m) = model {
             merged["model"] = serde_json::Value::String(m.to_string());
@@ -529,7 +467,7 @@ impl Setup {
                 .split_once('=')
                 .ok_or_else(|| bad("expected KEY=VALUE, e.g. validation.mass_kg=900".into()))?;
             let key = key.trim();
-            if self.model_kind()? == ModelKind::Ocd && is_ocd_key(key) {
+            if self.model_entry()?.is_ocd() && is_ocd_key(key) {
                 // An OCD parameter by its upstream key: checked now, kept in ocd.set.
                 let mut params = self.ocd_params()?;
                 params.set(key, raw.trim())?;

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
 use crate::error::{Error, Result};
-use crate::setup::{ModelKind, Setup};
+use crate::setup::Setup;
 
 /// The share-link format version this build writes and reads.
 pub const VERSION: u32 = 1;
@@ -61,8 +61,7 @@ fn diff(value: &Value, base: &Value) -> Option<Value> {
 
 /// The fragment (without `#`) for `setup` and `view`.
 pub fn encode(setup: &Setup, view: &View) -> Result<String> {
-    let kind = setup.model_kind()?;
-    let defaults = Setup::defaults(kind, setup.maneuver.procedure);
+    let defaults = Setup::defaults(setup.model_entry()?, setup.maneuver.procedure);
     let full = serde_json::to_value(setup).expect("a setup serialises");
     let base = serde_json::to_value(&defaults).expect("a setup serialises");
     let mut out = match diff(&full, &base) {
@@ -126,7 +125,7 @@ pub fn decode(fragment: &str) -> Result<(Setup, View)> {
         .and_then(Value::as_str)
         .unwrap_or("validation")
         .to_string();
-    ModelKind::parse(&model)?;
+    crate::registry::find(&model)?;
     let setup = Setup::from_text(&value.to_string(), "the share link", None, None)?;
     setup.validate()?;
     Ok((setup, view))

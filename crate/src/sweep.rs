@@ -22,14 +22,16 @@
 //! sorted by a_x within a slice ([`SweepResult::slice_ranges`]).
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Arc;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::maneuver::{self, RunResult, Target, TimeSeries};
-use crate::model::{OcdModel, PointMassValidation, VehicleModel};
-use crate::setup::{GridValues, ModelKind, Setup};
+use crate::model::VehicleModel;
+use crate::registry::ModelVisitor;
+use crate::setup::{GridValues, Setup};
 
 /// Progress callback: (runs done, total).
 pub type ProgressFn<'a> = &'a (dyn Fn(usize, usize) + Sync);
@@ -186,28 +188,87 @@ impl SweepResult {
     }
 }
 
-/// A model ready to run: built and checked once, cloned fresh for every run.
-#[derive(Clone, Debug)]
-pub enum PreparedModel {
-    /// The validation model.
-    Validation(PointMassValidation),
-    /// The OCD double-track model.
-    Ocd(OcdModel),
+/// A model ready to run: built and checked once, cloned fresh for every run. Its type is
+/// chosen once, when it is built ([`crate::registry::Params::build`]); each run is then one virtual
+/// call into [`maneuver::run`] compiled for that type, with static calls for every step.
+#[derive(Clone)]
+pub struct PreparedModel(Arc<dyn Runner>);
+
+/// A built model of some type `M`, behind the one virtual call per run.
+trait Runner: Send + Sync {
+    fn run(
+        &self,
+        setup: &Setup,
+        target: &Target,
+        record: Option<&mut TimeSeries>,
+        cancel: Option<&AtomicBool>,
+    ) -> RunResult;
+    fn step_plainly(&self, v_mps: f64, dt_s: f64, steps: usize);
+    fn type_name(&self) -> &'static str;
+}
+
+/// The prototype every run clones.
+struct Proto<M>(M);
+
+impl<M: VehicleModel + Clone + Send + Sync> Runner for Proto<M> {
+    fn run(
+        &self,
+        setup: &Setup,
+        target: &Target,
+        record: Option<&mut TimeSeries>,
+        cancel: Option<&AtomicBool>,
+    ) -> RunResult {
+        let mut model = self.0.clone();
+        maneuver::run::<M>(
+            &mut model,
+            target,
+            &setup.maneuver,
+            &setup.drive,
+            record,
+            cancel,
+        )
+    }
+
+    fn step_plainly(&self, v: f64, dt: f64, steps: usize) {
+        let mut m = self.0.clone();
+        let (rf, rr) = m.rolling_radii_m();
+        m.reset(&crate::model::InitialState {
+            v_x_mps: v,
+            wheel_speed_radps: [v / rf, v / rf, v / rr, v / rr],
+        });
+        for _ in 0..steps {
+            m.step(dt);
+        }
+        std::hint::black_box(m.outputs());
+    }
+
+    fn type_name(&self) -> &'static str {
+        std::any::type_name::<M>()
+    }
+}
+
+/// [`crate::registry::Params::build`]'s visitor that keeps the model as a [`PreparedModel`].
+struct Prepare;
+
+impl ModelVisitor for Prepare {
+    type Output = PreparedModel;
+    fn visit<M: VehicleModel + Clone + Send + Sync + 'static>(self, model: M) -> PreparedModel {
+        PreparedModel(Arc::new(Proto(model)))
+    }
+}
+
+impl std::fmt::Debug for PreparedModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_tuple("PreparedModel")
+            .field(&self.0.type_name())
+            .finish()
+    }
 }
 
 impl PreparedModel {
     /// Builds the model the setup names, checking its parameters.
     pub fn new(setup: &Setup) -> Result<Self> {
-        Ok(match setup.model_kind()? {
-            ModelKind::Validation => {
-                PreparedModel::Validation(PointMassValidation::new(setup.validation)?)
-            }
-            ModelKind::Ocd => {
-                let mut model = OcdModel::new(&setup.ocd_params()?)?;
-                model.set_friction_axles(setup.grid.mu_axles);
-                PreparedModel::Ocd(model)
-            }
-        })
+        setup.model_params()?.build(setup.grid.mu_axles, Prepare)
     }
 
     /// Runs one target on a fresh copy of the model (static dispatch inside the run).
@@ -218,50 +279,13 @@ impl PreparedModel {
         record: Option<&mut TimeSeries>,
         cancel: Option<&AtomicBool>,
     ) -> RunResult {
-        fn go<M: VehicleModel + Clone>(
-            proto: &M,
-            setup: &Setup,
-            target: &Target,
-            record: Option<&mut TimeSeries>,
-            cancel: Option<&AtomicBool>,
-        ) -> RunResult {
-            let mut model = proto.clone();
-            maneuver::run(
-                &mut model,
-                target,
-                &setup.maneuver,
-                &setup.drive,
-                record,
-                cancel,
-            )
-        }
-        match self {
-            PreparedModel::Validation(m) => go(m, setup, target, record, cancel),
-            PreparedModel::Ocd(m) => go(m, setup, target, record, cancel),
-        }
+        self.0.run(setup, target, record, cancel)
     }
-}
 
-impl PreparedModel {
     /// Steps a fresh copy `steps` times from straight driving at the target's speed with no
     /// inputs: a plain cost measurement for `gggv bench`, independent of the manoeuvre.
     pub fn step_plainly(&self, target: &Target, dt_s: f64, steps: usize) {
-        fn go<M: VehicleModel + Clone>(proto: &M, v: f64, dt: f64, steps: usize) {
-            let mut m = proto.clone();
-            let (rf, rr) = m.rolling_radii_m();
-            m.reset(&crate::model::InitialState {
-                v_x_mps: v,
-                wheel_speed_radps: [v / rf, v / rf, v / rr, v / rr],
-            });
-            for _ in 0..steps {
-                m.step(dt);
-            }
-            std::hint::black_box(m.outputs());
-        }
-        match self {
-            PreparedModel::Validation(m) => go(m, target.v_mps, dt_s, steps),
-            PreparedModel::Ocd(m) => go(m, target.v_mps, dt_s, steps),
-        }
+        self.0.step_plainly(target.v_mps, dt_s, steps)
     }
 }
 

@@ -11,7 +11,8 @@ mod records;
 
 use gggv::export;
 use gggv::maneuver::{Procedure, RunResult, Target, TimeSeries};
-use gggv::setup::{ModelKind, Setup};
+use gggv::registry;
+use gggv::setup::Setup;
 use gggv::share::{self, View};
 use gggv::sweep::{Prepared, Refinement};
 use serde::Serialize;
@@ -49,9 +50,9 @@ pub fn record_stride() -> usize {
 /// The default setup of a model and procedure, as JSON.
 #[wasm_bindgen(js_name = defaultSetup)]
 pub fn default_setup(model: &str, procedure: &str) -> Result<String, JsError> {
-    let kind = ModelKind::parse(model).map_err(js_error)?;
     let procedure: Procedure = procedure.parse().map_err(js_error)?;
-    Ok(serde_json::to_string(&Setup::defaults_for(model, kind, procedure)).expect("serialises"))
+    let setup = Setup::for_model(model, procedure).map_err(js_error)?;
+    Ok(serde_json::to_string(&setup).expect("serialises"))
 }
 
 /// The OCD parameters of a setup (JSON) as a flat JSON map by OCD key, with its overrides
@@ -69,7 +70,15 @@ pub fn ocd_parameters(setup_json: &str, resolved: bool) -> Result<String, JsErro
 /// Every model name the page can choose.
 #[wasm_bindgen(js_name = modelNames)]
 pub fn model_names() -> Vec<String> {
-    ModelKind::NAMES.iter().map(|s| s.to_string()).collect()
+    registry::names().into_iter().map(String::from).collect()
+}
+
+/// Every model the registry knows, as a JSON list of its entries (`name`, `title`,
+/// `default_dt_s`, `params`: "validation" or "ocd", `base`, `listed`): the page's model list
+/// and titles, and the kind of parameter editor a model needs.
+#[wasm_bindgen]
+pub fn models() -> String {
+    serde_json::to_string(registry::MODELS).expect("serialises")
 }
 
 #[derive(Serialize)]

@@ -3,7 +3,8 @@
 use std::time::Instant;
 
 use gggv::maneuver::Target;
-use gggv::setup::{ModelKind, Setup};
+use gggv::registry;
+use gggv::setup::Setup;
 use gggv::sweep::{self, Hooks, PreparedModel};
 use serde_json::json;
 
@@ -77,7 +78,7 @@ fn mf52_sweep() -> Result<(f64, u64), String> {
 pub fn run(as_json: bool) -> Result<(), String> {
     let mut per_step = serde_json::Map::new();
     let mut steps_per_run = Vec::new();
-    for name in ModelKind::NAMES {
+    for name in registry::names() {
         let setup =
             Setup::from_text("{}", "defaults", Some(name), None).map_err(|e| e.to_string())?;
         let (us, steps) = us_per_step(&setup)?;

@@ -12,7 +12,8 @@ use clap::{Args, Parser, Subcommand};
 use gggv::export::{self, Summary};
 use gggv::maneuver::{Procedure, RunResult, Target, TimeSeries};
 use gggv::model::OcdParams;
-use gggv::setup::{ModelKind, Range, Setup, OCD_FILE};
+use gggv::registry;
+use gggv::setup::{Range, Setup, OCD_FILE};
 use gggv::sweep::{self, Hooks};
 
 /// g-g-g-v diagrams by quasi-steady-state black-box simulation.
@@ -41,11 +42,9 @@ enum Command {
 /// Options shared by `sweep` and `run`.
 #[derive(Args)]
 struct Common {
-    /// Vehicle model: validation (the force-constrained model with the analytic circle);
-    /// ocd-mf52, ocd-mf-simple, ocd-mf-simple-extended, ocd-linear (the Open Car Dynamics
-    /// double-track race car with that tire model, built in); or the path of an OCD
+    /// Vehicle model: one of the registry's (see `model_help`), or the path of an OCD
     /// DOUBLE_TRACK parameter file (.json). Optional with --config.
-    #[arg(long, value_name = "NAME")]
+    #[arg(long, value_name = "NAME", help = model_help())]
     model: Option<String>,
     /// Integration step [s]. Default per model: 0.004 for validation, 0.002 for the OCD
     /// models (above 40 m/s a step over 2 ms loses accuracy; gggv warns).
@@ -195,6 +194,18 @@ fn main() -> ExitCode {
     }
 }
 
+/// The `--model` help: every listed model of the registry with its title.
+fn model_help() -> String {
+    let models: Vec<String> = registry::listed()
+        .map(|e| format!("{} = {}", e.name, e.title))
+        .collect();
+    format!(
+        "Vehicle model, one of: {}; or the path of an OCD DOUBLE_TRACK parameter file \
+         (.json). Optional with --config",
+        models.join("; ")
+    )
+}
+
 /// Builds the setup from --config, --model, --procedure, --dt and --set.
 fn load_setup(c: &Common) -> Result<Setup, String> {
     let procedure = c
@@ -205,7 +216,7 @@ fn load_setup(c: &Common) -> Result<Setup, String> {
         .map_err(err)?;
     if let Some(m) = &c.model {
         if !(m.ends_with(".json") || m.contains('/')) {
-            ModelKind::parse(m).map_err(err)?;
+            registry::find(m).map_err(err)?;
         }
     }
     let (text, source) = match &c.config {
@@ -389,7 +400,8 @@ fn cmd_export(a: ExportArgs) -> Result<(), String> {
 /// The double-track model loses accuracy above 40 m/s, and under high vertical load, with
 /// steps over 2 ms (spec §8.10; at g̃ = 14, 40 m/s, 4 ms it reports a false oversteer).
 fn warn_about_step(setup: &Setup, v_max: f64, gz_max: f64) {
-    let coarse = setup.model_kind() == Ok(ModelKind::Ocd) && setup.maneuver.dt_s > 0.002 + 1e-12;
+    let coarse =
+        setup.model_entry().is_ok_and(|e| e.is_ocd()) && setup.maneuver.dt_s > 0.002 + 1e-12;
     if coarse && (v_max > 40.0 || gz_max > 12.0) {
         eprintln!(
             "warning: dt = {} s with v up to {v_max} m/s and g̃ up to {gz_max} m/s²: the double-track model \

@@ -2,8 +2,10 @@
 //! steering + DOUBLE_TRACK dynamics with one of four tire and two aero models, written from
 //! `ocd-double-track-spec.md` (section numbers in the docs refer to it).
 //!
-//! [`OcdModel`] picks the tire/aero combination once, at construction; inside a step every
-//! call is static (`Ocd<T, A>` is generic over both), so there is no virtual call per tire.
+//! [`build`] picks the tire/aero combination once, at construction, and hands the static
+//! `Ocd<T, A>` (generic over both) to a visitor, so a whole run has no dispatch at all; a
+//! sweep runs that type. [`OcdModel`] is the same model behind one virtual call, for tests and
+//! tools that choose a parameter set by name.
 //!
 //! ```
 //! use gggv::model::ocd::{OcdModel, OcdParams};
@@ -44,80 +46,142 @@ use tire::TireParams;
 use crate::error::{Error, Result};
 use crate::model::{FrictionAxles, InitialState, Inputs, Outputs, VehicleModel};
 
-/// The composed OCD model with its tire/aero combination chosen at construction.
-#[derive(Clone, Debug)]
-pub enum OcdModel {
-    /// LINEAR tires, DEFAULT aero.
-    LinearDefault(Box<Ocd<LinearTire, DefaultAero>>),
-    /// LINEAR tires, RIDE_HEIGHT aero.
-    LinearRideHeight(Box<Ocd<LinearTire, RideHeightAero>>),
-    /// MF_SIMPLE tires, DEFAULT aero.
-    MfSimpleDefault(Box<Ocd<MfSimpleTire, DefaultAero>>),
-    /// MF_SIMPLE tires, RIDE_HEIGHT aero.
-    MfSimpleRideHeight(Box<Ocd<MfSimpleTire, RideHeightAero>>),
-    /// MF_SIMPLE_EXTENDED tires, DEFAULT aero.
-    MfSimpleExtendedDefault(Box<Ocd<MfSimpleExtendedTire, DefaultAero>>),
-    /// MF_SIMPLE_EXTENDED tires, RIDE_HEIGHT aero.
-    MfSimpleExtendedRideHeight(Box<Ocd<MfSimpleExtendedTire, RideHeightAero>>),
-    /// MF52 tires, DEFAULT aero.
-    Mf52Default(Box<Ocd<Mf52Tire, DefaultAero>>),
-    /// MF52 tires, RIDE_HEIGHT aero.
-    Mf52RideHeight(Box<Ocd<Mf52Tire, RideHeightAero>>),
+/// Receives the model [`build`] made, with its tire and aero types as type parameters, so
+/// everything after the one `match` on the parameter kinds is static.
+pub trait OcdVisitor {
+    /// What the visitor makes of the model.
+    type Output;
+    /// Takes the built model.
+    fn visit<T: TireModel, A: AeroModel>(self, model: Ocd<T, A>) -> Self::Output;
 }
 
-/// Runs `$body` with `$m` bound to the inner `Ocd<T, A>` of every variant.
-macro_rules! dispatch {
-    ($self:expr, $m:ident => $body:expr) => {
-        match $self {
-            OcdModel::LinearDefault($m) => $body,
-            OcdModel::LinearRideHeight($m) => $body,
-            OcdModel::MfSimpleDefault($m) => $body,
-            OcdModel::MfSimpleRideHeight($m) => $body,
-            OcdModel::MfSimpleExtendedDefault($m) => $body,
-            OcdModel::MfSimpleExtendedRideHeight($m) => $body,
-            OcdModel::Mf52Default($m) => $body,
-            OcdModel::Mf52RideHeight($m) => $body,
+/// Validates `params`, builds `Ocd<T, A>` for the file's tire model `T` and aero model `A`,
+/// and hands it to `visitor`. Its state is the file's `initial_state.*` until
+/// [`VehicleModel::reset`] is called. This is the one place that turns parameter kinds into
+/// types: a new tire or aero model adds one arm here.
+pub fn build<V: OcdVisitor>(params: &OcdParams, visitor: V) -> Result<V::Output> {
+    params.validate()?;
+    Ok(match &params.tires {
+        TireParams::Linear(t) => with_aero::<LinearTire, V>(params, t, visitor),
+        TireParams::MfSimple(t) => with_aero::<MfSimpleTire, V>(params, t, visitor),
+        TireParams::MfSimpleExtended(t) => with_aero::<MfSimpleExtendedTire, V>(params, t, visitor),
+        TireParams::Mf52(t) => with_aero::<Mf52Tire, V>(params, t, visitor),
+    })
+}
+
+/// The aero half of [`build`], for tires `T`.
+fn with_aero<T: TireModel, V: OcdVisitor>(
+    p: &OcdParams,
+    tires: &[T::Params; 4],
+    visitor: V,
+) -> V::Output {
+    let c = &p.aero.common;
+    match &p.aero.model {
+        AeroModelParams::Default(a) => {
+            visitor.visit(Ocd::<T, _>::build(p, tires, DefaultAero::new(c, a)))
         }
-    };
+        AeroModelParams::RideHeight(a) => {
+            visitor.visit(Ocd::<T, _>::build(p, tires, RideHeightAero::new(c, a)))
+        }
+    }
+}
+
+/// An OCD model whose tire/aero combination is known only at run time: [`Ocd<T, A>`] behind
+/// one virtual call per method, for tests and inspection that pick a parameter set by name.
+/// A sweep does not use it: it builds the static `Ocd<T, A>` through [`build`] and runs the
+/// whole manoeuvre on that type.
+#[derive(Debug)]
+pub struct OcdModel(Box<dyn DynOcd>);
+
+impl Clone for OcdModel {
+    fn clone(&self) -> Self {
+        Self(self.0.clone_box())
+    }
+}
+
+/// The object-safe face of `Ocd<T, A>` behind [`OcdModel`] (`VehicleModel` itself is not
+/// object-safe once it requires `Clone`).
+trait DynOcd: std::fmt::Debug + Send + Sync {
+    fn clone_box(&self) -> Box<dyn DynOcd>;
+    fn params(&self) -> &OcdParams;
+    fn state(&self) -> &State;
+    fn report(&self) -> &Report;
+    fn external(&self) -> &ExternalInfluences;
+    fn friction_axles(&self) -> FrictionAxles;
+    fn set_friction_axles(&mut self, axles: FrictionAxles);
+    fn set_external(&mut self, ext: &ExternalInfluences);
+    fn reset_to_state(&mut self, x: &State);
+    fn reset_to_params(&mut self);
+    fn reset(&mut self, initial: &InitialState);
+    fn set_inputs(&mut self, inputs: &Inputs);
+    fn step(&mut self, dt_s: f64);
+    fn outputs(&self) -> Outputs;
+    fn signals(&self, out: &mut [f64]);
+}
+
+impl<T: TireModel, A: AeroModel> DynOcd for Ocd<T, A> {
+    fn clone_box(&self) -> Box<dyn DynOcd> {
+        Box::new(self.clone())
+    }
+    fn params(&self) -> &OcdParams {
+        Ocd::params(self)
+    }
+    fn state(&self) -> &State {
+        Ocd::state(self)
+    }
+    fn report(&self) -> &Report {
+        Ocd::report(self)
+    }
+    fn external(&self) -> &ExternalInfluences {
+        Ocd::external(self)
+    }
+    fn friction_axles(&self) -> FrictionAxles {
+        Ocd::friction_axles(self)
+    }
+    fn set_friction_axles(&mut self, axles: FrictionAxles) {
+        Ocd::set_friction_axles(self, axles)
+    }
+    fn set_external(&mut self, ext: &ExternalInfluences) {
+        Ocd::set_external(self, ext)
+    }
+    fn reset_to_state(&mut self, x: &State) {
+        Ocd::reset_to_state(self, x)
+    }
+    fn reset_to_params(&mut self) {
+        Ocd::reset_to_params(self)
+    }
+    fn reset(&mut self, initial: &InitialState) {
+        Ocd::reset(self, initial)
+    }
+    fn set_inputs(&mut self, inputs: &Inputs) {
+        Ocd::set_inputs(self, inputs)
+    }
+    fn step(&mut self, dt_s: f64) {
+        Ocd::step(self, dt_s)
+    }
+    fn outputs(&self) -> Outputs {
+        Ocd::outputs(self)
+    }
+    fn signals(&self, out: &mut [f64]) {
+        VehicleModel::signals(self, out)
+    }
+}
+
+/// [`build`]'s visitor that puts the static model behind [`OcdModel`].
+struct Boxed;
+
+impl OcdVisitor for Boxed {
+    type Output = OcdModel;
+    fn visit<T: TireModel, A: AeroModel>(self, model: Ocd<T, A>) -> OcdModel {
+        OcdModel(Box::new(model))
+    }
 }
 
 impl OcdModel {
     /// Validates `params` and builds the model. Its state is the file's `initial_state.*`
     /// until [`VehicleModel::reset`] is called.
     pub fn new(params: &OcdParams) -> Result<Self> {
-        params.validate()?;
-        let p = params;
-        let c = &p.aero.common;
-        Ok(match (&p.tires, &p.aero.model) {
-            (TireParams::Linear(t), AeroModelParams::Default(a)) => {
-                Self::LinearDefault(Box::new(Ocd::build(p, t, DefaultAero::new(c, a))))
-            }
-            (TireParams::Linear(t), AeroModelParams::RideHeight(a)) => {
-                Self::LinearRideHeight(Box::new(Ocd::build(p, t, RideHeightAero::new(c, a))))
-            }
-            (TireParams::MfSimple(t), AeroModelParams::Default(a)) => {
-                Self::MfSimpleDefault(Box::new(Ocd::build(p, t, DefaultAero::new(c, a))))
-            }
-            (TireParams::MfSimple(t), AeroModelParams::RideHeight(a)) => {
-                Self::MfSimpleRideHeight(Box::new(Ocd::build(p, t, RideHeightAero::new(c, a))))
-            }
-            (TireParams::MfSimpleExtended(t), AeroModelParams::Default(a)) => {
-                Self::MfSimpleExtendedDefault(Box::new(Ocd::build(p, t, DefaultAero::new(c, a))))
-            }
-            (TireParams::MfSimpleExtended(t), AeroModelParams::RideHeight(a)) => {
-                Self::MfSimpleExtendedRideHeight(Box::new(Ocd::build(
-                    p,
-                    t,
-                    RideHeightAero::new(c, a),
-                )))
-            }
-            (TireParams::Mf52(t), AeroModelParams::Default(a)) => {
-                Self::Mf52Default(Box::new(Ocd::build(p, t, DefaultAero::new(c, a))))
-            }
-            (TireParams::Mf52(t), AeroModelParams::RideHeight(a)) => {
-                Self::Mf52RideHeight(Box::new(Ocd::build(p, t, RideHeightAero::new(c, a))))
-            }
-        })
+        build(params, Boxed)
     }
 
     /// The model of a built-in parameter set (see [`BUILTIN_NAMES`]).
@@ -134,52 +198,52 @@ impl OcdModel {
 
     /// The parameters the model was built from.
     pub fn params(&self) -> &OcdParams {
-        dispatch!(self, m => m.params())
+        self.0.params()
     }
 
     /// The state x (spec §1.2) after the last step.
     pub fn state(&self) -> &State {
-        dispatch!(self, m => m.state())
+        self.0.state()
     }
 
     /// What the last (6th) stage evaluation reported (spec §1.5, §4.11).
     pub fn report(&self) -> &Report {
-        dispatch!(self, m => m.report())
+        self.0.report()
     }
 
     /// The external influences in use.
     pub fn external(&self) -> &ExternalInfluences {
-        dispatch!(self, m => m.external())
+        self.0.external()
     }
 
     /// The tires a friction scale μ applies to.
     pub fn friction_axles(&self) -> FrictionAxles {
-        dispatch!(self, m => m.friction_axles())
+        self.0.friction_axles()
     }
 
     /// Chooses the tires a friction scale μ applies to (the others keep λ = 1).
     pub fn set_friction_axles(&mut self, axles: FrictionAxles) {
-        dispatch!(self, m => m.set_friction_axles(axles))
+        self.0.set_friction_axles(axles)
     }
 
     /// Sets every external influence (force, torque, wind, λ); `set_inputs` later
     /// overwrites only the force's x and z.
     pub fn set_external(&mut self, ext: &ExternalInfluences) {
-        dispatch!(self, m => m.set_external(ext))
+        self.0.set_external(ext)
     }
 
     /// Puts the model into the state `x`, with Ω^lag = 0 as upstream.
     pub fn reset_to_state(&mut self, x: &State) {
-        dispatch!(self, m => m.reset_to_state(x))
+        self.0.reset_to_state(x)
     }
 
     /// Puts the model into the file's `initial_state.*`.
     pub fn reset_to_params(&mut self) {
-        dispatch!(self, m => m.reset_to_params())
+        self.0.reset_to_params()
     }
 }
 
-/// Names of the inspection signals of [`OcdModel`] (stage-6 values unless noted).
+/// Names of the inspection signals of [`Ocd`] (stage-6 values unless noted).
 pub const SIGNAL_NAMES: [&str; 33] = [
     "fz_FL_N",
     "fz_FR_N",
@@ -216,7 +280,7 @@ pub const SIGNAL_NAMES: [&str; 33] = [
     "pitch_rad (state)",
 ];
 
-impl VehicleModel for OcdModel {
+impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
     fn mass_kg(&self) -> f64 {
         self.params().vehicle.mass_vehicle_kg
     }
@@ -227,10 +291,10 @@ impl VehicleModel for OcdModel {
     }
 
     fn reset(&mut self, initial: &InitialState) {
-        dispatch!(self, m => m.reset(initial))
+        Ocd::reset(self, initial)
     }
 
-    /// μ becomes λ (`lambda_mue`) on the tires of [`OcdModel::friction_axles`] (all four by
+    /// μ becomes λ (`lambda_mue`) on the tires of [`Ocd::friction_axles`] (all four by
     /// default), 1 on the others; the other external influences stay.
     fn set_friction_scale(&mut self, mu: f64) {
         let mut ext = *self.external();
@@ -239,15 +303,15 @@ impl VehicleModel for OcdModel {
     }
 
     fn set_inputs(&mut self, inputs: &Inputs) {
-        dispatch!(self, m => m.set_inputs(inputs))
+        Ocd::set_inputs(self, inputs)
     }
 
     fn step(&mut self, dt_s: f64) {
-        dispatch!(self, m => m.step(dt_s))
+        Ocd::step(self, dt_s)
     }
 
     fn outputs(&self) -> Outputs {
-        dispatch!(self, m => m.outputs())
+        Ocd::outputs(self)
     }
 
     fn signal_names(&self) -> &'static [&'static str] {
@@ -275,5 +339,47 @@ impl VehicleModel for OcdModel {
         out[30] = x[state::Z];
         out[31] = x[state::PHI];
         out[32] = x[state::THETA];
+    }
+}
+
+impl VehicleModel for OcdModel {
+    fn mass_kg(&self) -> f64 {
+        self.params().vehicle.mass_vehicle_kg
+    }
+
+    fn rolling_radii_m(&self) -> (f64, f64) {
+        let v = &self.params().vehicle;
+        (v.rolling_radius_front_m, v.rolling_radius_rear_m)
+    }
+
+    fn reset(&mut self, initial: &InitialState) {
+        self.0.reset(initial)
+    }
+
+    /// As [`Ocd`]'s: μ becomes λ on the tires of [`OcdModel::friction_axles`].
+    fn set_friction_scale(&mut self, mu: f64) {
+        let mut ext = *self.external();
+        ext.lambda_mue = self.friction_axles().wheel_scales(mu);
+        self.set_external(&ext);
+    }
+
+    fn set_inputs(&mut self, inputs: &Inputs) {
+        self.0.set_inputs(inputs)
+    }
+
+    fn step(&mut self, dt_s: f64) {
+        self.0.step(dt_s)
+    }
+
+    fn outputs(&self) -> Outputs {
+        self.0.outputs()
+    }
+
+    fn signal_names(&self) -> &'static [&'static str] {
+        &SIGNAL_NAMES
+    }
+
+    fn signals(&self, out: &mut [f64]) {
+        self.0.signals(out)
     }
 }

@@ -39,7 +39,7 @@ pub struct AeroLoads {
 
 /// An aerodynamics model: parameters resolved at construction. M^a_x = M^a_z = 0 for both
 /// models (spec §6).
-pub trait AeroModel: Clone + std::fmt::Debug {
+pub trait AeroModel: Clone + std::fmt::Debug + Send + Sync + 'static {
     /// The loads at body velocity (v_x, v_y), wind (w_x, w_y) in the body frame, pitch θ and
     /// heave z (spec §4.8).
     fn loads(&self, v_x: f64, v_y: f64, wind_mps: [f64; 2], theta_rad: f64, z_m: f64) -> AeroLoads;

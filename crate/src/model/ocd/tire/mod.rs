@@ -20,7 +20,7 @@ pub use mf_simple_extended::{
 use super::params::schema::Visitor;
 
 /// A tire model of one wheel: parameters and camber resolved at construction.
-pub trait TireModel: Clone + std::fmt::Debug {
+pub trait TireModel: Clone + std::fmt::Debug + Send + Sync + 'static {
     /// The parameter set of one wheel.
     type Params: Clone + std::fmt::Debug + PartialEq;
 
