@@ -11,6 +11,8 @@ import { PHASES, STATUS, STOP_REASONS, nearest, toData, wireDownloads } from './
 
 const $ = (id) => document.getElementById(id);
 let STRIDE = 0; // values per run record: gz, v, ax, status, ay_corr, ay_body, beta, kappa, steps, sim_s, mu
+/** The registry's models by name (`models()` of the wasm API): title, default dt, parameter kind. */
+let MODELS = new Map();
 
 const app = {
   setup: null, // the current, valid setup
@@ -207,7 +209,7 @@ function edited(setup, parseErrors) {
 
 /** The double-track model needs dt <= 2 ms above 40 m/s or at high vertical load. */
 function stepWarning(setup) {
-  const coarse = setup.model !== 'validation' && setup.maneuver.dt_s > 0.002 + 1e-12;
+  const coarse = isOcd(setup.model) && setup.maneuver.dt_s > 0.002 + 1e-12;
   const w = coarse && (setup.grid.v.max > 40 || setup.grid.gz.max > 12)
     ? `Warning: dt = ${setup.maneuver.dt_s} s is too coarse for the double-track model above 40 m/s or g̃ = 12 m/s² (use ≤ 0.002 s).`
     : '';
@@ -223,6 +225,11 @@ function updateHash() {
   }
 }
 
+/** Whether the model takes OCD double-track parameters (its registry entry says so). */
+function isOcd(model) {
+  return MODELS.get(model)?.params === 'ocd';
+}
+
 function loadModel(model, procedure = 'gggv') {
   app.defaults = JSON.parse(W.defaultSetup(model, procedure));
   return structuredClone(app.defaults);
@@ -230,12 +237,14 @@ function loadModel(model, procedure = 'gggv') {
 
 function applySetup(setup) {
   app.defaults = JSON.parse(W.defaultSetup(setup.model, setup.maneuver.procedure));
-  if (![...$('model').options].some((o) => o.value === setup.model)) $('model').append(new Option(setup.model, setup.model));
+  if (![...$('model').options].some((o) => o.value === setup.model)) {
+    $('model').append(new Option(MODELS.get(setup.model)?.title ?? setup.model, setup.model));
+  }
   $('model').value = setup.model;
   parseErrors.main = new Map();
   parseErrors.ocd = new Map();
   editor.render(setup, app.defaults);
-  const ocd = setup.model !== 'validation';
+  const ocd = isOcd(setup.model);
   $('ocd-params').hidden = !ocd;
   if (ocd) {
     const json = JSON.stringify(setup);
@@ -549,14 +558,8 @@ function showSingle(m) {
 async function main() {
   await init();
   STRIDE = W.recordStride();
-  const titles = {
-    validation: 'validation model (analytic circle)',
-    'ocd-mf52': 'double-track race car, MF 5.2 tires',
-    'ocd-mf-simple': 'double-track race car, simple Magic Formula',
-    'ocd-mf-simple-extended': 'double-track race car, extended simple MF',
-    'ocd-linear': 'double-track race car, linear tires (diverges)',
-  };
-  for (const name of W.modelNames()) $('model').append(new Option(titles[name] ?? name, name));
+  MODELS = new Map(JSON.parse(W.models()).map((m) => [m.name, m]));
+  for (const m of MODELS.values()) if (m.listed) $('model').append(new Option(m.title, m.name));
   $('model').addEventListener('change', () => applySetup(loadModel($('model').value)));
   $('run').addEventListener('click', run);
   $('cancel').addEventListener('click', cancel);

@@ -522,6 +522,36 @@ mod tests {
         )
     }
 
+    /// The page's model list is the registry's: every listed name with its title, each
+    /// with a default setup, `ocd-file` known but not offered.
+    #[test]
+    fn the_page_gets_its_models_and_titles_from_the_registry() {
+        let models: Vec<serde_json::Value> = serde_json::from_str(&models()).unwrap();
+        let listed: Vec<&str> = models
+            .iter()
+            .filter(|m| m["listed"] == true)
+            .map(|m| m["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(listed, model_names());
+        assert!(listed.len() >= 5 && listed.contains(&"ocd-mf52"));
+        for m in &models {
+            let name = m["name"].as_str().unwrap();
+            assert!(!m["title"].as_str().unwrap().is_empty(), "{name}");
+            let setup: serde_json::Value =
+                serde_json::from_str(&default_setup(name, "gggv").unwrap()).unwrap();
+            assert_eq!(setup["maneuver"]["dt_s"], m["default_dt_s"], "{name}");
+            let ocd = name.starts_with("ocd-");
+            assert_eq!(
+                m["params"],
+                if ocd { "ocd" } else { "validation" },
+                "{name}"
+            );
+        }
+        assert!(models
+            .iter()
+            .any(|m| m["name"] == "ocd-file" && m["listed"] == false));
+    }
+
     const ADAPTIVE: &str = r#"{"grid": {"gz": "9.81", "v": "40", "ax": "-30:20:9",
         "ax_adaptive_tol_mps2": 0.5}}"#;
 

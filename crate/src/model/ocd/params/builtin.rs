@@ -1,8 +1,8 @@
-//! The four DEFAULT-aero parameter sets shipped with gggv (copied verbatim from upstream,
+//! The DEFAULT-aero parameter sets shipped with gggv (copied verbatim from upstream,
 //! Apache-2.0, see `crate/data/ocd/NOTICE.md`).
 
 /// Built-in parameter sets: (name, source file name, file text).
-pub(crate) const BUILTINS: [(&str, &str, &str); 4] = [
+pub(crate) const BUILTINS: &[(&str, &str, &str)] = &[
     (
         "ocd-mf52",
         "OCD_Vehicle_WHEEL_TORQUE__PT1__DOUBLE_TRACK__MF52__DEFAULT.json",
@@ -26,4 +26,12 @@ pub(crate) const BUILTINS: [(&str, &str, &str); 4] = [
 ];
 
 /// Names of the built-in parameter sets, for `--model` style selection.
-pub const BUILTIN_NAMES: [&str; 4] = [BUILTINS[0].0, BUILTINS[1].0, BUILTINS[2].0, BUILTINS[3].0];
+pub const BUILTIN_NAMES: [&str; BUILTINS.len()] = {
+    let mut names = [""; BUILTINS.len()];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = BUILTINS[i].0;
+        i += 1;
+    }
+    names
+};
