@@ -112,7 +112,10 @@ trait DynOcd: std::fmt::Debug + Send + Sync {
     fn set_external(&mut self, ext: &ExternalInfluences);
     fn reset_to_state(&mut self, x: &State);
     fn reset_to_params(&mut self);
+    fn mass_kg(&self) -> f64;
+    fn rolling_radii_m(&self) -> (f64, f64);
     fn reset(&mut self, initial: &InitialState);
+    fn set_friction_scale(&mut self, mu: f64);
     fn set_inputs(&mut self, inputs: &Inputs);
     fn step(&mut self, dt_s: f64);
     fn outputs(&self) -> Outputs;
@@ -150,17 +153,26 @@ impl<T: TireModel, A: AeroModel> DynOcd for Ocd<T, A> {
     fn reset_to_params(&mut self) {
         Ocd::reset_to_params(self)
     }
+    fn mass_kg(&self) -> f64 {
+        VehicleModel::mass_kg(self)
+    }
+    fn rolling_radii_m(&self) -> (f64, f64) {
+        VehicleModel::rolling_radii_m(self)
+    }
     fn reset(&mut self, initial: &InitialState) {
-        Ocd::reset(self, initial)
+        VehicleModel::reset(self, initial)
+    }
+    fn set_friction_scale(&mut self, mu: f64) {
+        VehicleModel::set_friction_scale(self, mu)
     }
     fn set_inputs(&mut self, inputs: &Inputs) {
-        Ocd::set_inputs(self, inputs)
+        VehicleModel::set_inputs(self, inputs)
     }
     fn step(&mut self, dt_s: f64) {
-        Ocd::step(self, dt_s)
+        VehicleModel::step(self, dt_s)
     }
     fn outputs(&self) -> Outputs {
-        Ocd::outputs(self)
+        VehicleModel::outputs(self)
     }
     fn signals(&self, out: &mut [f64]) {
         VehicleModel::signals(self, out)
@@ -280,76 +292,13 @@ pub const SIGNAL_NAMES: [&str; 33] = [
     "pitch_rad (state)",
 ];
 
-impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
-    fn mass_kg(&self) -> f64 {
-        self.params().vehicle.mass_vehicle_kg
-    }
-
-    fn rolling_radii_m(&self) -> (f64, f64) {
-        let v = &self.params().vehicle;
-        (v.rolling_radius_front_m, v.rolling_radius_rear_m)
-    }
-
-    fn reset(&mut self, initial: &InitialState) {
-        Ocd::reset(self, initial)
-    }
-
-    /// μ becomes λ (`lambda_mue`) on the tires of [`Ocd::friction_axles`] (all four by
-    /// default), 1 on the others; the other external influences stay.
-    fn set_friction_scale(&mut self, mu: f64) {
-        let mut ext = *self.external();
-        ext.lambda_mue = self.friction_axles().wheel_scales(mu);
-        self.set_external(&ext);
-    }
-
-    fn set_inputs(&mut self, inputs: &Inputs) {
-        Ocd::set_inputs(self, inputs)
-    }
-
-    fn step(&mut self, dt_s: f64) {
-        Ocd::step(self, dt_s)
-    }
-
-    fn outputs(&self) -> Outputs {
-        Ocd::outputs(self)
-    }
-
-    fn signal_names(&self) -> &'static [&'static str] {
-        &SIGNAL_NAMES
-    }
-
-    fn signals(&self, out: &mut [f64]) {
-        let r = self.report();
-        let d = &r.dynamics;
-        let x = self.state();
-        let groups = [
-            d.fz_n,
-            d.fx_tire_n,
-            d.fy_tire_n,
-            d.kappa,
-            d.alpha_rad,
-            r.wheel_speed_radps,
-            d.load_torque_nm,
-        ];
-        for (g, values) in groups.iter().enumerate() {
-            out[4 * g..4 * g + 4].copy_from_slice(values);
-        }
-        out[28] = r.steering_state_rad;
-        out[29] = r.steering_wheel_angle_rad;
-        out[30] = x[state::Z];
-        out[31] = x[state::PHI];
-        out[32] = x[state::THETA];
-    }
-}
-
 impl VehicleModel for OcdModel {
     fn mass_kg(&self) -> f64 {
-        self.params().vehicle.mass_vehicle_kg
+        self.0.mass_kg()
     }
 
     fn rolling_radii_m(&self) -> (f64, f64) {
-        let v = &self.params().vehicle;
-        (v.rolling_radius_front_m, v.rolling_radius_rear_m)
+        self.0.rolling_radii_m()
     }
 
     fn reset(&mut self, initial: &InitialState) {
@@ -358,9 +307,7 @@ impl VehicleModel for OcdModel {
 
     /// As [`Ocd`]'s: μ becomes λ on the tires of [`OcdModel::friction_axles`].
     fn set_friction_scale(&mut self, mu: f64) {
-        let mut ext = *self.external();
-        ext.lambda_mue = self.friction_axles().wheel_scales(mu);
-        self.set_external(&ext);
+        self.0.set_friction_scale(mu)
     }
 
     fn set_inputs(&mut self, inputs: &Inputs) {

@@ -11,7 +11,7 @@ use super::steering::Pt1Steering;
 use super::tire::TireModel;
 use crate::integrate::dormand_prince_step;
 use crate::model::FrictionAxles;
-use crate::model::{InitialState, Inputs, Outputs};
+use crate::model::{InitialState, Inputs, Outputs, VehicleModel};
 
 /// What the stage-6 evaluation reports (spec §1.5, §4.11).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -123,10 +123,56 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
         let x = self.params.initial_state.state();
         self.reset_to_state(&x);
     }
+}
 
-    /// Trait `reset`: every state 0 but v_x and the four ω; inputs and the external force
+impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
+    fn mass_kg(&self) -> f64 {
+        self.params().vehicle.mass_vehicle_kg
+    }
+
+    fn rolling_radii_m(&self) -> (f64, f64) {
+        let v = &self.params().vehicle;
+        (v.rolling_radius_front_m, v.rolling_radius_rear_m)
+    }
+
+    /// μ becomes λ (`lambda_mue`) on the tires of [`Ocd::friction_axles`] (all four by
+    /// default), 1 on the others; the other external influences stay.
+    fn set_friction_scale(&mut self, mu: f64) {
+        let mut ext = *self.external();
+        ext.lambda_mue = self.friction_axles().wheel_scales(mu);
+        self.set_external(&ext);
+    }
+
+    fn signal_names(&self) -> &'static [&'static str] {
+        &super::SIGNAL_NAMES
+    }
+
+    fn signals(&self, out: &mut [f64]) {
+        let r = self.report();
+        let d = &r.dynamics;
+        let x = self.state();
+        let groups = [
+            d.fz_n,
+            d.fx_tire_n,
+            d.fy_tire_n,
+            d.kappa,
+            d.alpha_rad,
+            r.wheel_speed_radps,
+            d.load_torque_nm,
+        ];
+        for (g, values) in groups.iter().enumerate() {
+            out[4 * g..4 * g + 4].copy_from_slice(values);
+        }
+        out[28] = r.steering_state_rad;
+        out[29] = r.steering_wheel_angle_rad;
+        out[30] = x[super::state::Z];
+        out[31] = x[super::state::PHI];
+        out[32] = x[super::state::THETA];
+    }
+
+    /// Every state 0 but v_x and the four ω; inputs and the external force
     /// zeroed (torque, wind and λ of [`Ocd::set_external`] stay).
-    pub fn reset(&mut self, initial: &InitialState) {
+    fn reset(&mut self, initial: &InitialState) {
         let mut x = State::zeros();
         x[VX] = initial.v_x_mps;
         for i in 0..4 {
@@ -138,8 +184,7 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
         self.reset_to_state(&x);
     }
 
-    /// Trait `set_inputs`.
-    pub fn set_inputs(&mut self, inputs: &Inputs) {
+    fn set_inputs(&mut self, inputs: &Inputs) {
         self.steering_request_rad = inputs.steering_rad;
         self.wheel_torque_nm = inputs.wheel_torque_nm;
         self.external.force_n[0] = inputs.ext_force_x_n;
@@ -147,7 +192,7 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
     }
 
     /// One Dormand–Prince step of size `h` (spec §1.4, §1.5).
-    pub fn step(&mut self, h: f64) {
+    fn step(&mut self, h: f64) {
         let Self {
             dynamics,
             drivetrain,
@@ -190,8 +235,8 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
         });
     }
 
-    /// Trait `outputs`: the stage-6 values (spec §4.11).
-    pub fn outputs(&self) -> Outputs {
+    /// The stage-6 values (spec §4.11).
+    fn outputs(&self) -> Outputs {
         let d = &self.report.dynamics;
         Outputs {
             v_x_mps: d.v_x_mps,
