@@ -46,9 +46,8 @@ struct Common {
     /// DOUBLE_TRACK parameter file (.json). Optional with --config.
     #[arg(long, value_name = "NAME", help = model_help())]
     model: Option<String>,
-    /// Integration step [s]. Default per model: 0.004 for validation, 0.002 for the OCD
-    /// models (above 40 m/s a step over 2 ms loses accuracy; gggv warns).
-    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    /// Integration step [s]; the default per model is the registry's (see `dt_help`).
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true, help = dt_help())]
     dt: Option<String>,
     /// Settings file: TOML with the keys of gggv.json's "setup", or the gggv.json of an
     /// earlier run (from the CLI or the web page) to reproduce it. Flags override it.
@@ -203,6 +202,18 @@ fn model_help() -> String {
         "Vehicle model, one of: {}; or the path of an OCD DOUBLE_TRACK parameter file \
          (.json). Optional with --config",
         models.join("; ")
+    )
+}
+
+/// The `--dt` help: each listed model's default step from the registry.
+fn dt_help() -> String {
+    let defaults: Vec<String> = registry::listed()
+        .map(|e| format!("{} for {}", e.default_dt_s, e.name))
+        .collect();
+    format!(
+        "Integration step [s]. Default per model: {} (above 40 m/s a step over 2 ms loses \
+         accuracy on the double-track model; gggv warns)",
+        defaults.join(", ")
     )
 }
 
