@@ -189,8 +189,9 @@ impl SweepResult {
 }
 
 /// A model ready to run: built and checked once, cloned fresh for every run. Its type is
-/// chosen once, when it is built ([`crate::registry::Params::build`]); each run is then one virtual
-/// call into [`maneuver::run`] compiled for that type, with static calls for every step.
+/// chosen once, when it is built ([`crate::registry::Params::build`]); each run is then one
+/// virtual call into [`maneuver::run`] compiled for that type, with static calls for every
+/// step.
 #[derive(Clone)]
 pub struct PreparedModel(Arc<dyn Runner>);
 

@@ -100,6 +100,12 @@ test('the default sweep runs with threads and its CSV is byte-identical to the C
     assert.equal(await page.evaluate(() => document.body.dataset.state), 'done');
     const mode = await page.textContent('#mode');
     assert.match(mode, /^\d+ threads/, mode);
+    // The model list is the registry's (the wasm API's models()): every model, each with
+    // its title, not its bare name.
+    const options = await page.$$eval('#model option', (os) => os.map((o) => [o.value, o.textContent]));
+    assert.deepEqual(options.map(([v]) => v), ['validation', 'ocd-mf52', 'ocd-mf-simple', 'ocd-mf-simple-extended', 'ocd-linear']);
+    for (const [value, title] of options) assert.ok(title.length > value.length && title !== value, `${value}: ${title}`);
+    assert.equal(options[1][1], 'double-track race car, MF 5.2 tires');
     const csv = await download(page, 'download-csv');
     assert.equal(csv, cliCsv(['--model', 'validation']));
     const json = await download(page, 'download-json');
