@@ -11,7 +11,8 @@ mod records;
 
 use gggv::export;
 use gggv::maneuver::{Procedure, RunResult, Target, TimeSeries};
-use gggv::setup::{ModelKind, Setup};
+use gggv::registry;
+use gggv::setup::Setup;
 use gggv::share::{self, View};
 use gggv::sweep::{Prepared, Refinement};
 use serde::Serialize;
@@ -49,9 +50,9 @@ pub fn record_stride() -> usize {
 /// The default setup of a model and procedure, as JSON.
 #[wasm_bindgen(js_name = defaultSetup)]
 pub fn default_setup(model: &str, procedure: &str) -> Result<String, JsError> {
-    let kind = ModelKind::parse(model).map_err(js_error)?;
     let procedure: Procedure = procedure.parse().map_err(js_error)?;
-    Ok(serde_json::to_string(&Setup::defaults_for(model, kind, procedure)).expect("serialises"))
+    let setup = Setup::for_model(model, procedure).map_err(js_error)?;
+    Ok(serde_json::to_string(&setup).expect("serialises"))
 }
 
 /// The OCD parameters of a setup (JSON) as a flat JSON map by OCD key, with its overrides
@@ -69,7 +70,15 @@ pub fn ocd_parameters(setup_json: &str, resolved: bool) -> Result<String, JsErro
 /// Every model name the page can choose.
 #[wasm_bindgen(js_name = modelNames)]
 pub fn model_names() -> Vec<String> {
-    ModelKind::NAMES.iter().map(|s| s.to_string()).collect()
+    registry::names().into_iter().map(String::from).collect()
+}
+
+/// Every model the registry knows, as a JSON list of its entries (`name`, `title`,
+/// `default_dt_s`, `params`: "validation" or "ocd", `base`, `listed`): the page's model list
+/// and titles, and the kind of parameter editor a model needs.
+#[wasm_bindgen]
+pub fn models() -> String {
+    serde_json::to_string(registry::MODELS).expect("serialises")
 }
 
 #[derive(Serialize)]
@@ -541,6 +550,36 @@ mod tests {
         assert_eq!(setup_dt, 2e-3);
         let v = job.step_plainly(5000, setup_dt).unwrap();
         assert!(!v.is_finite(), "ocd-linear at 2 ms should diverge: {v}");
+    }
+
+    /// The page's model list is the registry's: every listed name with its title, each
+    /// with a default setup, `ocd-file` known but not offered.
+    #[test]
+    fn the_page_gets_its_models_and_titles_from_the_registry() {
+        let models: Vec<serde_json::Value> = serde_json::from_str(&models()).unwrap();
+        let listed: Vec<&str> = models
+            .iter()
+            .filter(|m| m["listed"] == true)
+            .map(|m| m["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(listed, model_names());
+        assert!(listed.len() >= 5 && listed.contains(&"ocd-mf52"));
+        for m in &models {
+            let name = m["name"].as_str().unwrap();
+            assert!(!m["title"].as_str().unwrap().is_empty(), "{name}");
+            let setup: serde_json::Value =
+                serde_json::from_str(&default_setup(name, "gggv").unwrap()).unwrap();
+            assert_eq!(setup["maneuver"]["dt_s"], m["default_dt_s"], "{name}");
+            let ocd = name.starts_with("ocd-");
+            assert_eq!(
+                m["params"],
+                if ocd { "ocd" } else { "validation" },
+                "{name}"
+            );
+        }
+        assert!(models
+            .iter()
+            .any(|m| m["name"] == "ocd-file" && m["listed"] == false));
     }
 
     const ADAPTIVE: &str = r#"{"grid": {"gz": "9.81", "v": "40", "ax": "-30:20:9",
