@@ -354,6 +354,7 @@ pub fn run<M: VehicleModel>(
     let mut kappa = None;
     let mut delta_rate = None;
     let mut sent = (0.0, 0.0); // (δ sent, a_y cosβ) of the last step
+    let mut o = plant::Observation::nan(0);
 
     let end: End<M> = 'run: loop {
         if let Stage::Ramp(r) = &mut stage {
@@ -361,10 +362,9 @@ pub fn run<M: VehicleModel>(
                 r.save(&plant, sent.0, sent.1);
             }
         }
-        let o = match plant.observe(s, cancel) {
-            Ok(o) => o,
-            Err(reason) => break End::Plain(Status::Failed, reason),
-        };
+        if let Err(reason) = plant.observe(s, cancel, &mut o) {
+            break End::Plain(Status::Failed, reason);
+        }
         if o.active && o.speed_err.abs() > s.speed_loss_mps {
             break match stage {
                 Stage::Ramp(r) => End::Ramp(r.end(StopReason::SpeedLost, s), r),
@@ -501,8 +501,15 @@ pub fn run<M: VehicleModel>(
                 };
                 let ramp_vf = e.limit.map_or(ramp.running_max_vf(), |l| l.ay_vf);
                 let holds = record.map(|ts| &mut ts.holds);
-                let found =
-                    search::search(&ramp.snaps, ramp.delta, ramp_vf, &cx, &mut steps, holds);
+                let found = search::search(
+                    &ramp.snaps,
+                    plant.c,
+                    ramp.delta,
+                    ramp_vf,
+                    &cx,
+                    &mut steps,
+                    holds,
+                );
                 let mut detail = e.limit.as_ref().map(ramp_detail).unwrap_or(LimitDetail {
                     method,
                     delta_rad: f64::NAN,

@@ -184,7 +184,7 @@ impl<M: VehicleModel> Ramp<M> {
             self.snap_every *= 2;
         }
         self.snaps.push(Snapshot {
-            plant: plant.clone(),
+            saved: plant.save(),
             delta: delta_sent,
             ay_vf,
         });

@@ -173,14 +173,46 @@ impl<M: VehicleModel> Plant<M> {
         }
     }
 
+    /// What a held-steering test needs to go on from here: everything but the moving means'
+    /// buffers, so saving it costs a copy of the model and no allocation of the plant's own.
+    pub fn save(&self) -> Saved<M> {
+        Saved {
+            model: self.model.clone(),
+            pid: self.pid,
+            prev: self.prev,
+            steps: self.steps,
+            ff_base: self.ff_base,
+        }
+    }
+
+    /// A plant going on from `saved`, its moving means empty again: the yaw error reads 0
+    /// until they are full (0.15 s), and ė and the a_y rate, which the holds do not use, are
+    /// meaningless until then.
+    pub fn resume(saved: &Saved<M>, c: Consts) -> Self {
+        let n = c.n_mean as usize;
+        Self {
+            model: saved.model.clone(),
+            c,
+            pid: saved.pid,
+            mean_ax: MovingMean::new(n),
+            mean_yaw_err: MovingMean::new(n),
+            window_v: MovingMean::new(n),
+            window_ay: MovingMean::new(n),
+            prev: saved.prev,
+            steps: saved.steps,
+            ff_base: saved.ff_base,
+        }
+    }
+
     /// Reads the model and updates the moving means; a non-finite or diverged model, or a
     /// cancel request, ends the run.
-    #[inline]
+    #[inline(always)]
     pub fn observe(
         &mut self,
         s: &ManeuverSettings,
         cancel: Option<&AtomicBool>,
-    ) -> Result<Observation, StopReason> {
+        o: &mut Observation,
+    ) -> Result<(), StopReason> {
         let i = self.steps;
         if i % 4096 == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
             return Err(StopReason::Cancelled);
@@ -239,7 +271,7 @@ impl<M: VehicleModel> Plant<M> {
         let within = |v_tol: f64, ax_tol: f64| {
             i > c.full_ext && speed_err.abs() < v_tol && ax_mean_valid && ax_mean.abs() < ax_tol
         };
-        Ok(Observation {
+        *o = Observation {
             i,
             out,
             v,
@@ -255,12 +287,13 @@ impl<M: VehicleModel> Plant<M> {
             active: c.wait_pid == 0 || i > c.wait_pid,
             fx_ext: ramp_in * c.fx_ext_full,
             fz_ext: ramp_in * c.fz_ext_full,
-        })
+        };
+        Ok(())
     }
 
     /// Sends steering `delta` with the speed controller's torque, records the sample and
     /// steps the model.
-    #[inline]
+    #[inline(always)]
     pub fn actuate(
         &mut self,
         o: &Observation,
@@ -270,7 +303,7 @@ impl<M: VehicleModel> Plant<M> {
         drive: &DriveSettings,
         record: Option<&mut Recorder<'_>>,
     ) {
-        let c = self.c;
+        let c = &self.c;
         let torque = if o.active {
             let bias = if s.pid_feedforward {
                 let base = *self
@@ -333,6 +366,16 @@ impl<M: VehicleModel> Plant<M> {
         self.model.step(c.dt);
         self.steps += 1;
     }
+}
+
+/// A plant's state without its moving means (see [`Plant::save`]).
+#[derive(Clone, Debug)]
+pub(super) struct Saved<M> {
+    model: M,
+    pid: SpeedPid,
+    prev: Option<Previous>,
+    steps: u64,
+    ff_base: Option<f64>,
 }
 
 /// Where a series of samples is recorded, and how its time axis is laid.

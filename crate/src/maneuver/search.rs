@@ -22,7 +22,7 @@ use std::sync::atomic::AtomicBool;
 
 use serde::{Deserialize, Serialize};
 
-use super::plant::{Observation, Plant, Recorder};
+use super::plant::{Consts, Observation, Plant, Recorder, Saved};
 use super::steady::Trend;
 use super::{DriveSettings, ManeuverSettings, Phase, StopReason, TimeSeries};
 use crate::model::VehicleModel;
@@ -87,7 +87,7 @@ pub(super) struct Found {
 /// A state saved during the ramp: the plant before the step that follows δ.
 #[derive(Clone, Debug)]
 pub(super) struct Snapshot<M> {
-    pub plant: Plant<M>,
+    pub saved: Saved<M>,
     /// The steering angle the model was under [rad].
     pub delta: f64,
     /// a_y cosβ of the last sample before it [m/s²].
@@ -146,13 +146,14 @@ pub(super) fn hold<M: VehicleModel>(
     // (|change|, block mean, block) of the slowest block after the move.
     let mut slowest: Option<(f64, f64, u64)> = None;
     let mut k = 0u64;
+    let mut o = Observation::nan(0);
     let (verdict, last): (Verdict, Observation) = loop {
-        let o = match plant.observe(s, cx.cancel) {
-            Ok(o) => o,
+        match plant.observe(s, cx.cancel, &mut o) {
+            Ok(()) => {}
             Err(StopReason::Cancelled) => return Err(StopReason::Cancelled),
             // A model that diverges under the held steering has left its state.
             Err(_) => break (Verdict::Leaving, last_or_start(&plant)),
-        };
+        }
         let beta = libm::atan(o.q);
         let (a0, b0) = *origin.get_or_insert((o.ay_vf, beta));
         a_peak = a_peak.max(o.ay_vf);
@@ -241,6 +242,7 @@ struct Start<M> {
 /// hold's time series.
 pub(super) fn search<M: VehicleModel>(
     snaps: &[Snapshot<M>],
+    consts: Consts,
     delta_end: f64,
     ramp_ay_vf: f64,
     cx: &Ctx<'_>,
@@ -295,9 +297,13 @@ pub(super) fn search<M: VehicleModel>(
             .iter()
             .filter(|st| st.delta <= delta && st.delta > snap.delta)
             .max_by(|a, b| a.delta.total_cmp(&b.delta));
+        let resumed;
         let (plant, d_start) = match from_hold {
             Some(st) => (&st.plant, st.delta),
-            None => (&snap.plant, snap.delta),
+            None => {
+                resumed = Plant::resume(&snap.saved, consts);
+                (&resumed, snap.delta)
+            }
         };
         let mut series = holds_record.as_ref().map(|_| TimeSeries::default());
         let (test, end, q) = match hold(plant, d_start, delta, cx, series.as_mut()) {
