@@ -347,6 +347,48 @@ test('clicking a point runs it alone and shows its phases', async () => {
   }
 });
 
+test('an oversteer point shows its held-steering tests and why the ramp alone overshoots', async () => {
+  // MF52 at v = 30, a_x = −9: the ramp runs past a fold of the steady states; the stability
+  // search's holds decide the limit. The page's run is the CLI's (same CSV bytes).
+  const args = ['--model', 'ocd-mf52', '--v', '30:30:1', '--gz', '9.81:9.81:1', '--ax', '-13:-5:3'];
+  const cli = cliCsv(args);
+  const row = cli.trim().split('\n')[2].split(',');
+  assert.equal(row[2], '-9');
+  const ay = Number(row[3]);
+  assert.equal(row[7], 'oversteer');
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    await page.selectOption('#model', 'ocd-mf52');
+    for (const [id, v] of [['grid.v.min', '30'], ['grid.v.max', '30'], ['grid.v.count', '1'], ['grid.gz.min', '9.81'], ['grid.gz.max', '9.81'], ['grid.gz.count', '1'], ['grid.ax.min', '-13'], ['grid.ax.max', '-5'], ['grid.ax.count', '3']]) {
+      await page.fill(`[id="f-${id}"]`, v);
+    }
+    await page.click('#run');
+    await waitState(page, ['running', 'done']);
+    await waitState(page, ['done']);
+    assert.equal(await download(page, 'download-csv'), cli);
+    const box = await page.locator('#chart-gg').boundingBox();
+    const m = await page.evaluate(() => JSON.parse(JSON.stringify(window.__gggvMappings?.gg ?? null)));
+    const fx = (ay - m.x[0]) / (m.x[1] - m.x[0]);
+    const fy = (m.y[1] - -9) / (m.y[1] - m.y[0]);
+    const scale = box.width / 760;
+    await page.mouse.click(box.x + (m.left + fx * (m.right - m.left)) * scale, box.y + (m.top + fy * (m.bottom - m.top)) * scale);
+    await page.waitForSelector('#hold-notes:not([hidden])', { timeout: 60_000 });
+    const text = await page.textContent('#hold-notes');
+    assert.match(text, /runs past the fold/);
+    assert.match(text, /the ramp alone gave a_y,corr = /);
+    const rows = await page.$$eval('#hold-notes tbody tr', (rs) => rs.map((r) => r.className));
+    assert.ok(rows.length >= 3, `${rows.length} holds`);
+    assert.ok(rows.includes('hold-steady') && rows.some((c) => c !== 'hold-steady'), rows.join(' '));
+    const title = await page.textContent('#run-title');
+    assert.match(title, new RegExp(`oversteer, a_y,max = ${ay.toFixed(4).replace('.', '\\.')}`));
+    await page.locator('#card-run').screenshot({ path: path.join(shots, 'single-run-holds.png') });
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
 /** Fills the grid fields: `ranges` maps a grid key to [min, max, count]. */
 async function fillGrid(page, ranges) {
   for (const [key, [min, max, count]] of Object.entries(ranges)) {
