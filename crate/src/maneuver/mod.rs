@@ -357,9 +357,10 @@ pub fn run<M: VehicleModel>(
     let mut o = plant::Observation::nan(0);
 
     let end: End<M> = 'run: loop {
+        // Only the copied fields leave the plant here, so the plant itself stays in registers.
         if let Stage::Ramp(r) = &mut stage {
-            if s.stability_search {
-                r.save(&plant, sent.0, sent.1);
+            if s.stability_search && r.due(plant.steps) {
+                r.keep(plant.save(), plant.steps, sent.0, sent.1);
             }
         }
         if let Err(reason) = plant.observe(s, cancel, &mut o) {

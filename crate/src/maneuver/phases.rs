@@ -3,7 +3,7 @@
 //! straight running and the wait for a calm car are one condition each, kept in
 //! [`Stage`]'s match in `run`.
 
-use super::plant::{Observation, Plant};
+use super::plant::{Observation, Saved};
 use super::search::Snapshot;
 use super::steady::Trend;
 use super::{ManeuverSettings, Scoring, StopReason};
@@ -170,11 +170,14 @@ impl<M: VehicleModel> Ramp<M> {
         self.running_max.map_or(0.0, |m| m.ay_vf)
     }
 
-    /// Saves the plant (before its next step) when one is due.
-    pub fn save(&mut self, plant: &Plant<M>, delta_sent: f64, ay_vf: f64) {
-        if plant.steps < self.next_snap {
-            return;
-        }
+    /// Whether a saved state is due at step `steps`.
+    #[inline]
+    pub fn due(&self, steps: u64) -> bool {
+        steps >= self.next_snap
+    }
+
+    /// Keeps `saved` (the plant before its next step, at step `steps`).
+    pub fn keep(&mut self, saved: Saved<M>, steps: u64, delta_sent: f64, ay_vf: f64) {
         if self.snaps.len() >= MAX_SNAPSHOTS {
             let mut keep = false;
             self.snaps.retain(|_| {
@@ -184,11 +187,11 @@ impl<M: VehicleModel> Ramp<M> {
             self.snap_every *= 2;
         }
         self.snaps.push(Snapshot {
-            saved: plant.save(),
+            saved,
             delta: delta_sent,
             ay_vf,
         });
-        self.next_snap = plant.steps + self.snap_every;
+        self.next_snap = steps + self.snap_every;
     }
 
     /// One ramp sample: the stop rules, then δ += δ̇·t_s.

@@ -175,6 +175,7 @@ impl<M: VehicleModel> Plant<M> {
 
     /// What a held-steering test needs to go on from here: everything but the moving means'
     /// buffers, so saving it costs a copy of the model and no allocation of the plant's own.
+    #[inline(always)]
     pub fn save(&self) -> Saved<M> {
         Saved {
             model: self.model.clone(),
