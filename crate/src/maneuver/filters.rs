@@ -58,9 +58,45 @@ impl MovingMean {
     }
 }
 
+/// A delay line: the sample pushed `len` pushes ago (0 until then). What the window rates
+/// need, without the running sum of [`MovingMean`].
+#[derive(Clone, Debug)]
+pub struct Delay {
+    buf: Vec<f64>,
+    next: usize,
+}
+
+impl Delay {
+    /// A delay of `len` samples (at least 1).
+    pub fn new(len: usize) -> Self {
+        Self {
+            buf: vec![0.0; len.max(1)],
+            next: 0,
+        }
+    }
+
+    /// Pushes `x` and returns the sample `len` pushes ago (0 while fewer were pushed).
+    #[inline]
+    pub fn push(&mut self, x: f64) -> f64 {
+        let old = std::mem::replace(&mut self.buf[self.next], x);
+        self.next += 1;
+        if self.next == self.buf.len() {
+            self.next = 0;
+        }
+        old
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn delay_returns_the_sample_len_pushes_ago() {
+        let mut d = Delay::new(3);
+        assert_eq!([d.push(1.0), d.push(2.0), d.push(3.0)], [0.0; 3]);
+        assert_eq!([d.push(4.0), d.push(5.0)], [1.0, 2.0]);
+    }
 
     #[test]
     fn mean_of_the_last_n() {

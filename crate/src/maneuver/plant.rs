@@ -6,6 +6,7 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use super::filters::Delay;
 use super::{
     DriveSettings, ManeuverSettings, MovingMean, Phase, Sample, SettleSignal, SpeedPid, StopReason,
     Target, TimeSeries,
@@ -111,8 +112,8 @@ pub(super) struct Plant<M> {
     pid: SpeedPid,
     mean_ax: MovingMean,
     mean_yaw_err: MovingMean,
-    window_v: MovingMean,
-    window_ay: MovingMean,
+    window_v: Delay,
+    window_ay: Delay,
     prev: Option<Previous>,
     /// Steps taken so far (the index of the next sample).
     pub steps: u64,
@@ -165,8 +166,8 @@ impl<M: VehicleModel> Plant<M> {
             .with_anti_windup(s.pid_anti_windup),
             mean_ax: MovingMean::new(n),
             mean_yaw_err: MovingMean::new(n),
-            window_v: MovingMean::new(n),
-            window_ay: MovingMean::new(n),
+            window_v: Delay::new(n),
+            window_ay: Delay::new(n),
             prev: None,
             steps: 0,
             ff_base: None,
@@ -197,8 +198,8 @@ impl<M: VehicleModel> Plant<M> {
             pid: saved.pid,
             mean_ax: MovingMean::new(n),
             mean_yaw_err: MovingMean::new(n),
-            window_v: MovingMean::new(n),
-            window_ay: MovingMean::new(n),
+            window_v: Delay::new(n),
+            window_ay: Delay::new(n),
             prev: saved.prev,
             steps: saved.steps,
             ff_base: saved.ff_base,
@@ -249,7 +250,9 @@ impl<M: VehicleModel> Plant<M> {
             let old_err = self.mean_yaw_err.push(p.yaw_err);
             let old_v = self.window_v.push(p.v);
             let old_ay = self.window_ay.push(p.ay_vf);
-            self.mean_ax.push(p.ax);
+            if s.settle_signal == SettleSignal::ModelAx {
+                self.mean_ax.push(p.ax);
+            }
             if i > c.n_mean {
                 yaw_err = self.mean_yaw_err.mean().abs();
                 yaw_err_rate = (p.yaw_err - old_err).abs() * c.inv_window_dt;
