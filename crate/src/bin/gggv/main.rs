@@ -3,18 +3,21 @@
 mod bench;
 mod cpu;
 
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
-use clap::{Args, Parser, Subcommand};
+use clap::builder::{EnumValueParser, PossibleValue, TypedValueParser};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use gggv::export::{self, Summary};
 use gggv::maneuver::{LimitMethod, Procedure, RunResult, Target, TimeSeries, Verdict};
-use gggv::model::OcdParams;
+use gggv::model::{FrictionAxles, OcdParams};
 use gggv::registry;
 use gggv::setup::{Range, Setup, OCD_FILE};
 use gggv::sweep::{self, Hooks};
+use gggv::Error;
 
 /// g-g-g-v diagrams by quasi-steady-state black-box simulation.
 ///
@@ -47,8 +50,14 @@ struct Common {
     #[arg(long, value_name = "NAME", help = model_help())]
     model: Option<String>,
     /// Integration step [s]; the default per model is the registry's (see `dt_help`).
-    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true, help = dt_help())]
-    dt: Option<String>,
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        allow_hyphen_values = true,
+        value_parser = finite,
+        help = dt_help()
+    )]
+    dt: Option<f64>,
     /// Settings file: TOML with the keys of gggv.json's "setup", or the gggv.json of an
     /// earlier run (from the CLI or the web page) to reproduce it. Flags override it.
     #[arg(long, value_name = "FILE")]
@@ -56,7 +65,7 @@ struct Common {
     /// Manoeuvre constants: gggv (default; tighter settle test, ramp from the step-test
     /// angle) or reference (the paper's reference implementation's constants).
     #[arg(long, value_name = "NAME")]
-    procedure: Option<String>,
+    procedure: Option<ProcedureArg>,
     /// Override one setting by its key in gggv.json's "setup", e.g.
     /// --set validation.mass_kg=900 or --set maneuver.target_ay_rate_mps3=0.5, or one OCD
     /// parameter by its upstream key, e.g.
@@ -65,15 +74,15 @@ struct Common {
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
     /// Share of drive torque on the rear axle (OCD cDiff; 1 = rear-wheel drive) [0..1].
-    #[arg(long, value_name = "SHARE", allow_hyphen_values = true)]
-    cdiff: Option<String>,
+    #[arg(long, value_name = "SHARE", allow_hyphen_values = true, value_parser = finite)]
+    cdiff: Option<f64>,
     /// Share of brake torque on the front axle (brake balance) [0..1].
-    #[arg(long, value_name = "SHARE", allow_hyphen_values = true)]
-    brake_balance: Option<String>,
+    #[arg(long, value_name = "SHARE", allow_hyphen_values = true, value_parser = finite)]
+    brake_balance: Option<f64>,
     /// The tires the friction scale μ (--mu) applies to on a double-track model: both
     /// axles (default), front or rear (the other axle keeps its grip).
-    #[arg(long, value_name = "AXLES", value_parser = ["both", "front", "rear"])]
-    mu_axles: Option<String>,
+    #[arg(long, value_name = "AXLES")]
+    mu_axles: Option<AxlesArg>,
     /// Output directory (created if missing).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
@@ -84,21 +93,21 @@ struct SweepArgs {
     #[command(flatten)]
     common: Common,
     /// Speeds v [m/s] as min:max:count, or one value. Default 30:50:3.
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
-    v: Option<String>,
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true, value_parser = range)]
+    v: Option<Range>,
     /// Total vertical acceleration g̃ [m/s²] (9.81 = flat road) as min:max:count, or one
     /// value. Default 10:12:2.
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
-    gz: Option<String>,
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true, value_parser = range)]
+    gz: Option<Range>,
     /// Longitudinal accelerations a_x [m/s²] as min:max:count, or one value; 0 is inserted
     /// before the first positive value unless --no-insert-zero. Default -30:20:50.
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
-    ax: Option<String>,
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true, value_parser = range)]
+    ax: Option<Range>,
     /// Friction scales μ [–] (> 0; 1 = the model as parametrised) as min:max:count, or one
     /// value: the validation model's a_max, the double-track model's λ on all four wheels
     /// (or one axle, --mu-axles). Default 1. With it, gggv.csv gets a mu column after gz_mps2.
-    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
-    mu: Option<String>,
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true, value_parser = mu_range)]
+    mu: Option<Range>,
     /// Do not insert a_x = 0 into the a_x values.
     #[arg(long)]
     no_insert_zero: bool,
@@ -106,25 +115,31 @@ struct SweepArgs {
     /// slice then bisects both ends of its feasible a_x range to within TOL and inserts
     /// midpoints where the envelope deviates from its chords by more than TOL. Every probe
     /// is a row of gggv.csv, sorted by a_x within its slice.
-    #[arg(long, value_name = "TOL", allow_hyphen_values = true)]
-    ax_adaptive: Option<String>,
+    #[arg(long, value_name = "TOL", allow_hyphen_values = true, value_parser = tolerance)]
+    ax_adaptive: Option<f64>,
     /// Worker threads (default: all cores). The result does not depend on it.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = threads)]
     threads: Option<usize>,
     /// Also write planner formats into DIR, comma-separated: tumrt (polar NPY set of the TUM
     /// 3-D planners), ggv-csv (TUMFTM ggv.csv + ax_max_machines.csv), mlts (point-mass CSV),
     /// reference (the paper's 4-D array and flat CSV).
-    #[arg(long, value_name = "FORMATS", value_delimiter = ',')]
-    export: Vec<String>,
+    #[arg(long, value_name = "FORMATS", value_delimiter = ',', value_parser = formats())]
+    export: Vec<FormatArg>,
 }
 
 #[derive(Args)]
 struct ExportArgs {
     /// The gggv.json of an earlier sweep (from the CLI or the web page).
     result: PathBuf,
-    /// Formats, comma-separated: tumrt, ggv-csv, mlts, reference.
-    #[arg(long, value_name = "FORMATS", value_delimiter = ',', required = true)]
-    format: Vec<String>,
+    /// Formats, comma-separated.
+    #[arg(
+        long,
+        value_name = "FORMATS",
+        value_delimiter = ',',
+        required = true,
+        value_parser = formats()
+    )]
+    format: Vec<FormatArg>,
     /// Output directory (created if missing).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
@@ -135,32 +150,35 @@ struct RunArgs {
     #[command(flatten)]
     common: Common,
     /// Speed v [m/s].
-    #[arg(long, value_name = "MPS", allow_hyphen_values = true)]
-    v: String,
+    #[arg(long, value_name = "MPS", allow_hyphen_values = true, value_parser = finite)]
+    v: f64,
     /// Total vertical acceleration g̃ [m/s²] (9.81 = flat road).
     #[arg(
         long,
         value_name = "MPS2",
         allow_hyphen_values = true,
+        value_parser = finite,
         default_value = "9.81"
     )]
-    gz: String,
+    gz: f64,
     /// Longitudinal acceleration a_x [m/s²].
     #[arg(
         long,
         value_name = "MPS2",
         allow_hyphen_values = true,
+        value_parser = finite,
         default_value = "0"
     )]
-    ax: String,
+    ax: f64,
     /// Friction scale μ [–] (> 0; 1 = the model as parametrised).
     #[arg(
         long,
         value_name = "SCALE",
         allow_hyphen_values = true,
+        value_parser = finite,
         default_value = "1"
     )]
-    mu: String,
+    mu: f64,
 }
 
 #[derive(Args)]
@@ -219,12 +237,7 @@ fn dt_help() -> String {
 
 /// Builds the setup from --config, --model, --procedure, --dt and --set.
 fn load_setup(c: &Common) -> Result<Setup, String> {
-    let procedure = c
-        .procedure
-        .as_deref()
-        .map(str::parse::<Procedure>)
-        .transpose()
-        .map_err(err)?;
+    let procedure = c.procedure.map(Procedure::from);
     if let Some(m) = &c.model {
         if !(m.ends_with(".json") || m.contains('/')) {
             registry::find(m).map_err(err)?;
@@ -256,17 +269,17 @@ fn load_setup(c: &Common) -> Result<Setup, String> {
     if let Some(p) = file_params {
         setup.ocd.set = p.to_json_map().into_iter().collect();
     }
-    if let Some(x) = &c.cdiff {
-        setup.drive.rear_drive_share = parse_number("--cdiff", x)?;
+    if let Some(x) = c.cdiff {
+        setup.drive.rear_drive_share = x;
     }
-    if let Some(x) = &c.brake_balance {
-        setup.drive.brake_front_share = parse_number("--brake-balance", x)?;
+    if let Some(x) = c.brake_balance {
+        setup.drive.brake_front_share = x;
     }
-    if let Some(dt) = &c.dt {
-        setup.maneuver.dt_s = parse_number("--dt", dt)?;
+    if let Some(dt) = c.dt {
+        setup.maneuver.dt_s = dt;
     }
-    if let Some(axles) = &c.mu_axles {
-        setup.grid.mu_axles = axles.parse().map_err(err)?;
+    if let Some(axles) = c.mu_axles {
+        setup.grid.mu_axles = axles.into();
     }
     if !c.sets.is_empty() {
         setup = setup.with_overrides(&c.sets).map_err(err)?;
@@ -274,15 +287,144 @@ fn load_setup(c: &Common) -> Result<Setup, String> {
     Ok(setup)
 }
 
-fn parse_number(name: &str, text: &str) -> Result<f64, String> {
+// The value parsers: each error names what is allowed; clap adds the flag and the value
+// ("invalid value 'x' for '--dt <SECONDS>': expected a number") and exits with code 2.
+
+/// A finite number (surrounding white space allowed).
+fn finite(text: &str) -> Result<f64, String> {
     let x: f64 = text
         .trim()
         .parse()
-        .map_err(|_| format!("invalid {name} = {text}: expected a number"))?;
+        .map_err(|_| "expected a number".to_owned())?;
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(format!("invalid {name} = {text}: must be a finite number"))
+        Err("must be a finite number".into())
+    }
+}
+
+/// A grid range, `min:max:count` or one value (see [`Range::parse`]).
+fn range(text: &str) -> Result<Range, String> {
+    Range::parse("range", text).map_err(allowed)
+}
+
+/// The friction scales of `--mu`: a range of values > 0.
+fn mu_range(text: &str) -> Result<Range, String> {
+    let r = range(text)?;
+    if r.min <= 0.0 {
+        return Err("friction scales μ must be > 0 (1 = the model as parametrised)".into());
+    }
+    Ok(r)
+}
+
+/// The tolerance of `--ax-adaptive`: a finite number > 0.
+fn tolerance(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(tol) if tol.is_finite() && tol > 0.0 => Ok(tol),
+        _ => Err("the tolerance must be a finite number > 0 m/s² \
+                  (leave the flag out for the plain a_x grid)"
+            .into()),
+    }
+}
+
+/// A number of worker threads, >= 1.
+fn threads(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err("must be a whole number >= 1".into()),
+    }
+}
+
+/// What an error of the core says is allowed (the flag and the value are clap's to name).
+fn allowed(e: Error) -> String {
+    match e {
+        Error::InvalidParameter { allowed, .. } => allowed,
+        other => other.to_string(),
+    }
+}
+
+/// The export formats of `--export` and `--format`, each name trimmed (`"tumrt, mlts"`).
+fn formats() -> Trimmed<EnumValueParser<FormatArg>> {
+    Trimmed(EnumValueParser::new())
+}
+
+/// A value parser applied to the value without surrounding white space.
+#[derive(Clone)]
+struct Trimmed<P>(P);
+
+impl<P: TypedValueParser> TypedValueParser for Trimmed<P> {
+    type Value = P::Value;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &OsStr,
+    ) -> Result<Self::Value, clap::Error> {
+        let trimmed = value.to_str().map_or(value, |s| OsStr::new(s.trim()));
+        self.0.parse_ref(cmd, arg, trimmed)
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        self.0.possible_values()
+    }
+}
+
+// The CLI's names of the core's enums. clap derives the names (kebab-case of the variants,
+// listed by `--help`); each maps onto the core's variant of that name (checked by the tests
+// below against the core's own names).
+
+/// `--procedure`: [`Procedure`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum ProcedureArg {
+    Gggv,
+    Reference,
+}
+
+impl From<ProcedureArg> for Procedure {
+    fn from(p: ProcedureArg) -> Self {
+        match p {
+            ProcedureArg::Gggv => Procedure::Gggv,
+            ProcedureArg::Reference => Procedure::Reference,
+        }
+    }
+}
+
+/// `--mu-axles`: [`FrictionAxles`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum AxlesArg {
+    Both,
+    Front,
+    Rear,
+}
+
+impl From<AxlesArg> for FrictionAxles {
+    fn from(a: AxlesArg) -> Self {
+        match a {
+            AxlesArg::Both => FrictionAxles::Both,
+            AxlesArg::Front => FrictionAxles::Front,
+            AxlesArg::Rear => FrictionAxles::Rear,
+        }
+    }
+}
+
+/// `--export` and `--format`: [`export::Format`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum FormatArg {
+    Tumrt,
+    GgvCsv,
+    Mlts,
+    Reference,
+}
+
+impl From<FormatArg> for export::Format {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Tumrt => export::Format::Tumrt,
+            FormatArg::GgvCsv => export::Format::GgvCsv,
+            FormatArg::Mlts => export::Format::Mlts,
+            FormatArg::Reference => export::Format::Reference,
+        }
     }
 }
 
@@ -301,40 +443,23 @@ fn write(dir: &Path, name: &str, contents: &str) -> Result<(), String> {
 
 fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
     let mut setup = load_setup(&a.common)?;
-    for (flag, text, slot) in [
-        ("--v", &a.v, &mut setup.grid.v),
-        ("--gz", &a.gz, &mut setup.grid.gz),
-        ("--ax", &a.ax, &mut setup.grid.ax),
-        ("--mu", &a.mu, &mut setup.grid.mu),
+    for (range, slot) in [
+        (a.v, &mut setup.grid.v),
+        (a.gz, &mut setup.grid.gz),
+        (a.ax, &mut setup.grid.ax),
+        (a.mu, &mut setup.grid.mu),
     ] {
-        if let Some(text) = text {
-            *slot = Range::parse(flag, text).map_err(err)?;
+        if let Some(range) = range {
+            *slot = range;
         }
     }
-    if let Some(text) = &a.mu {
-        if setup.grid.mu.min <= 0.0 {
-            return Err(format!(
-                "invalid --mu = {text}: friction scales μ must be > 0 (1 = the model as parametrised)"
-            ));
-        }
-    }
-    if let Some(text) = &a.ax_adaptive {
-        let tol = text.trim().parse::<f64>().unwrap_or(f64::NAN);
-        if !(tol.is_finite() && tol > 0.0) {
-            return Err(format!(
-                "invalid --ax-adaptive = {text}: the tolerance must be a finite number > 0 m/s² \
-                 (leave the flag out for the plain a_x grid)"
-            ));
-        }
+    if let Some(tol) = a.ax_adaptive {
         setup.grid.ax_adaptive_tol_mps2 = tol;
     }
     if a.no_insert_zero {
         setup.grid.insert_zero_ax = false;
     }
-    let formats = parse_formats(&a.export)?;
-    if a.threads == Some(0) {
-        return Err("invalid --threads = 0: must be a whole number >= 1".into());
-    }
+    let formats = core_formats(&a.export);
     setup.validate().map_err(err)?;
     warn_about_step(&setup, setup.grid.v.max, setup.grid.gz.max);
     prepare_out(&a.common.out)?;
@@ -389,15 +514,12 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn parse_formats(names: &[String]) -> Result<Vec<export::Format>, String> {
-    names
-        .iter()
-        .map(|n| n.trim().parse::<export::Format>().map_err(err))
-        .collect()
+fn core_formats(formats: &[FormatArg]) -> Vec<export::Format> {
+    formats.iter().map(|&f| f.into()).collect()
 }
 
 fn cmd_export(a: ExportArgs) -> Result<(), String> {
-    let formats = parse_formats(&a.format)?;
+    let formats = core_formats(&a.format);
     let text = std::fs::read_to_string(&a.result)
         .map_err(|e| format!("cannot read {}: {e}", a.result.display()))?;
     let result = export::from_json(&text, &a.result.display().to_string()).map_err(err)?;
@@ -425,10 +547,10 @@ fn warn_about_step(setup: &Setup, v_max: f64, gz_max: f64) {
 fn cmd_run(a: RunArgs) -> Result<(), String> {
     let setup = load_setup(&a.common)?;
     let target = Target {
-        gz_mps2: parse_number("--gz", &a.gz)?,
-        mu: parse_number("--mu", &a.mu)?,
-        v_mps: parse_number("--v", &a.v)?,
-        ax_mps2: parse_number("--ax", &a.ax)?,
+        gz_mps2: a.gz,
+        mu: a.mu,
+        v_mps: a.v,
+        ax_mps2: a.ax,
     };
     warn_about_step(&setup, target.v_mps, target.gz_mps2);
     prepare_out(&a.common.out)?;
@@ -564,4 +686,91 @@ fn timeseries_csv(ts: &TimeSeries, hold: Option<usize>) -> String {
         s.push('\n');
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_command_line_is_well_formed() {
+        Cli::command().debug_assert();
+    }
+
+    fn names<T: ValueEnum>() -> Vec<String> {
+        T::value_variants()
+            .iter()
+            .map(|v| v.to_possible_value().expect("listed").get_name().to_owned())
+            .collect()
+    }
+
+    /// Every CLI name is the core's name of the variant it maps to, and every core variant
+    /// has one (a variant added to the core fails here until the CLI lists it).
+    #[test]
+    fn the_cli_enums_are_the_cores_by_name() {
+        for p in ProcedureArg::value_variants() {
+            let name = p.to_possible_value().unwrap().get_name().to_owned();
+            assert_eq!(name.parse::<Procedure>().unwrap(), Procedure::from(*p));
+            assert_eq!(serde_json::to_value(Procedure::from(*p)).unwrap(), name);
+        }
+        // The core's variants, each back to the CLI's (exhaustive: a new one fails to build).
+        let back = |p: Procedure| match p {
+            Procedure::Gggv => ProcedureArg::Gggv,
+            Procedure::Reference => ProcedureArg::Reference,
+        };
+        for p in ProcedureArg::value_variants() {
+            assert_eq!(back(Procedure::from(*p)), *p);
+        }
+
+        assert_eq!(names::<AxlesArg>(), FrictionAxles::NAMES);
+        for a in AxlesArg::value_variants() {
+            let name = a.to_possible_value().unwrap().get_name().to_owned();
+            assert_eq!(
+                name.parse::<FrictionAxles>().unwrap(),
+                FrictionAxles::from(*a)
+            );
+        }
+
+        assert_eq!(names::<FormatArg>(), export::Format::NAMES);
+        let mapped: Vec<export::Format> = FormatArg::value_variants()
+            .iter()
+            .map(|&f| f.into())
+            .collect();
+        assert_eq!(mapped, export::Format::ALL);
+    }
+
+    #[test]
+    fn numbers_ranges_and_formats_parse_as_before() {
+        assert_eq!(finite(" 0.002 "), Ok(0.002));
+        assert!(finite("x").unwrap_err().contains("number"));
+        assert!(finite("inf").unwrap_err().contains("finite"));
+        assert_eq!(range("-30:20:50"), Ok(Range::new(-30.0, 20.0, 50)));
+        assert!(range("50:30:3").unwrap_err().contains("greater than max"));
+        assert!(mu_range("0:1:3").unwrap_err().contains("> 0"));
+        assert!(tolerance("0").is_err() && tolerance("NaN").is_err());
+        assert_eq!(threads("2"), Ok(2));
+        assert!(threads("0").is_err());
+        let cli = Cli::try_parse_from([
+            "gggv",
+            "sweep",
+            "--export",
+            "tumrt, ggv-csv",
+            "--mu-axles",
+            "rear",
+            "--out",
+            "x",
+        ])
+        .unwrap();
+        let Command::Sweep(a) = cli.command else {
+            panic!("a sweep")
+        };
+        assert_eq!(a.export, [FormatArg::Tumrt, FormatArg::GgvCsv]);
+        assert_eq!(a.common.mu_axles, Some(AxlesArg::Rear));
+        let e = Cli::try_parse_from(["gggv", "sweep", "--procedure", "x", "--out", "x"])
+            .err()
+            .unwrap();
+        assert_eq!(e.exit_code(), 2);
+        assert!(e.to_string().contains("gggv, reference"), "{e}");
+    }
 }
