@@ -156,6 +156,9 @@ pub(crate) use gggv::num::extent;
 pub(crate) fn padded(lo: f64, hi: f64) -> (f64, f64) {
     let (lo, hi) = if lo.is_finite() && hi.is_finite() && hi > lo {
         (lo, hi)
+    } else if lo.is_finite() && lo == hi {
+        // One value (a grid with one a_x): around it, not around 0.
+        (lo - 1.0, hi + 1.0)
     } else {
         (-1.0, 1.0)
     };
@@ -350,5 +353,8 @@ mod tests {
         assert_eq!(finite_range(30.0, 50.0), (30.0, 50.0));
         let (lo, hi) = padded(empty.0, empty.1);
         assert!(lo.is_finite() && hi.is_finite() && hi > lo);
+        // One value: the range holds it.
+        let (lo, hi) = padded(-9.0, -9.0);
+        assert!(lo < -9.0 && hi > -9.0, "{lo} {hi}");
     }
 }
