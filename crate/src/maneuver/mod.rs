@@ -40,7 +40,7 @@ pub use settings::{
 use crate::model::VehicleModel;
 pub use crate::model::G_MPS2;
 use crate::num::max0;
-use phases::{Counts, GainStep, GainTest, LimitSample, Ramp, RampEnd};
+use phases::{Counts, GainStep, GainTest, LimitSample, Ramp, RampEnd, Signals};
 use plant::{Plant, Recorder};
 
 /// One point of the grid: what the run emulates.
@@ -386,12 +386,12 @@ pub fn run<M: VehicleModel>(
             match &mut stage {
                 Stage::Settle => {
                     if o.settled {
-                        stage = Stage::Gain(GainTest::new(&o, plant.c.n_mean));
+                        stage = Stage::Gain(GainTest::new(Signals::of(&o), plant.c.n_mean));
                         continue;
                     }
                     break 0.0;
                 }
-                Stage::Gain(g) => match g.sample(&o, s, &n) {
+                Stage::Gain(g) => match g.sample(Signals::of(&o), s, &n) {
                     GainStep::Steer(d) => break d,
                     GainStep::Restart => {
                         stage = Stage::Settle;
@@ -437,7 +437,7 @@ pub fn run<M: VehicleModel>(
                     }
                     break *delta;
                 }
-                Stage::Ramp(r) => match r.sample(&o, s, &n) {
+                Stage::Ramp(r) => match r.sample(Signals::of(&o), s, &n) {
                     Ok(d) => break d,
                     Err(e) => {
                         let Stage::Ramp(r) = std::mem::replace(&mut stage, Stage::Settle) else {

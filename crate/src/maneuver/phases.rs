@@ -21,6 +21,38 @@ pub(super) struct LimitSample {
     pub delta: f64,
 }
 
+/// The signals of one sample the gain test and the ramp read, by value (so the sample itself
+/// can stay in registers).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Signals {
+    pub i: u64,
+    pub calm: bool,
+    pub ay_vf: f64,
+    pub ay_body: f64,
+    pub prev_ay: Option<f64>,
+    pub q: f64,
+    pub ay_rate: f64,
+    pub yaw_err: f64,
+    pub yaw_err_rate: f64,
+}
+
+impl Signals {
+    #[inline(always)]
+    pub fn of(o: &Observation) -> Self {
+        Self {
+            i: o.i,
+            calm: o.calm,
+            ay_vf: o.ay_vf,
+            ay_body: o.out.a_y_mps2,
+            prev_ay: o.prev_ay,
+            q: o.q,
+            ay_rate: o.ay_rate,
+            yaw_err: o.yaw_err,
+            yaw_err_rate: o.yaw_err_rate,
+        }
+    }
+}
+
 /// The gain test: a small steering step Δδ, held until the response is steady; κ = Δa_y/Δδ.
 #[derive(Clone, Debug)]
 pub(super) struct GainTest {
@@ -43,7 +75,7 @@ pub(super) enum GainStep {
 }
 
 impl GainTest {
-    pub fn new(o: &Observation, n_mean: u64) -> Self {
+    pub fn new(o: Signals, n_mean: u64) -> Self {
         Self {
             start: o.i,
             ay_at_start: o.ay_vf,
@@ -52,14 +84,14 @@ impl GainTest {
         }
     }
 
-    pub fn sample(&mut self, o: &Observation, s: &ManeuverSettings, n: &Counts) -> GainStep {
+    pub fn sample(&mut self, o: Signals, s: &ManeuverSettings, n: &Counts) -> GainStep {
         if !o.calm {
             return GainStep::Restart;
         }
         let k = o.i - self.start;
         self.ay.push(o.ay_vf);
         self.beta.push(libm::atan(o.q));
-        let steady = s.step_steady_ay_rate_mps3 <= 0.0 || self.steady(o, s, n.window_s);
+        let steady = s.step_steady_ay_rate_mps3 <= 0.0 || self.steady(&o, s, n.window_s);
         if !steady && k >= n.read + n.hold_max {
             return GainStep::Fail(StopReason::KappaNotSteady);
         }
@@ -78,7 +110,7 @@ impl GainTest {
     /// `step_steady_ay_rate_mps3`, and over each of the last two whole windows too, β's
     /// below `step_steady_beta_rate_radps` over both, and the yaw error below
     /// `clean_peak_yaw_err_radps`.
-    fn steady(&self, o: &Observation, s: &ManeuverSettings, window_s: f64) -> bool {
+    fn steady(&self, o: &Signals, s: &ManeuverSettings, window_s: f64) -> bool {
         let ay_tol = s.step_steady_ay_rate_mps3 * window_s;
         let beta_tol = s.step_steady_beta_rate_radps * window_s;
         let (a1, a2) = self.ay.changes();
@@ -195,15 +227,11 @@ impl<M: VehicleModel> Ramp<M> {
     }
 
     /// One ramp sample: the stop rules, then δ += δ̇·t_s.
-    pub fn sample(
-        &mut self,
-        o: &Observation,
-        s: &ManeuverSettings,
-        n: &Counts,
-    ) -> Result<f64, RampEnd> {
+    #[inline(always)]
+    pub fn sample(&mut self, o: Signals, s: &ManeuverSettings, n: &Counts) -> Result<f64, RampEnd> {
         let here = LimitSample {
             ay_vf: o.ay_vf,
-            ay_body: o.out.a_y_mps2,
+            ay_body: o.ay_body,
             q: o.q,
             yaw_err: o.yaw_err,
             delta: self.delta,
@@ -234,7 +262,7 @@ impl<M: VehicleModel> Ramp<M> {
             }
         }
         match o.prev_ay {
-            Some(p) if o.out.a_y_mps2 > p => self.no_increase = 0,
+            Some(p) if o.ay_body > p => self.no_increase = 0,
             _ => self.no_increase += 1,
         }
         if self.no_increase > n.no_increase {
