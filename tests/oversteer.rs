@@ -114,3 +114,53 @@ fn the_limit_is_where_the_yaw_mode_starts_to_diverge() {
         assert!(r.simulated_s < 60.0);
     }
 }
+
+/// `--procedure reference` scores the ramp as the reference does (`qss-procedure.md` §3,
+/// step 5): the ramp stops on ė > 0.1 rad/s² alone, and a run is flagged oversteer only if
+/// e > 0.1 rad/s at some ramp sample. Here the yaw mode grows as e^{2t}, so ė = 2e passes 0.1
+/// while e is still 0.05: the run is not flagged, and its result is the running maximum of
+/// a_y·cosβ over the ramp, read here from the recorded samples, past a_crit.
+#[test]
+fn the_reference_scores_an_unflagged_ramp_by_its_running_maximum() {
+    let a_crit = 6.0;
+    let mut model = SpinningPointMass {
+        a_crit,
+        state: Vector2::zeros(),
+        inputs: Inputs::default(),
+        out: Outputs::default(),
+    };
+    let target = Target {
+        gz_mps2: 9.81,
+        mu: 1.0,
+        v_mps: 30.0,
+        ax_mps2: 0.0,
+    };
+    let mut ts = maneuver::TimeSeries::default();
+    let r = maneuver::run(
+        &mut model,
+        &target,
+        &ManeuverSettings::reference(),
+        &DriveSettings::default(),
+        Some(&mut ts),
+        None,
+    );
+    assert_eq!(r.status, Status::Understeer, "{r:?}");
+    assert_eq!(r.stop_reason, StopReason::Instability);
+    let ramp: Vec<_> = ts
+        .samples
+        .iter()
+        .filter(|s| matches!(s.phase, maneuver::Phase::Ramp | maneuver::Phase::Stopped))
+        .collect();
+    let max_e = ramp.iter().map(|s| s.yaw_err_radps).fold(0.0, f64::max);
+    assert!(max_e <= 0.1, "e reached {max_e}: the run would be flagged");
+    // β = 0 for this model, so a_y·cosβ = a_y. The result is the running maximum over the
+    // ramp, the stopping sample (which is not recorded) included: at least the recorded
+    // samples' maximum, and at most one step of the 1 m/s³ ramp (4 ms) above it, past a_crit.
+    let recorded_max = ramp.iter().map(|s| s.ay_mps2).fold(f64::MIN, f64::max);
+    let ay = r.ay_vf_mps2.unwrap();
+    assert!(
+        ay >= recorded_max && ay - recorded_max < 0.01,
+        "{ay} vs {recorded_max}"
+    );
+    assert!(ay > a_crit, "{ay}");
+}
