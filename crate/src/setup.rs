@@ -495,7 +495,17 @@ impl Setup {
         if let Some(m) = model {
             merged["model"] = serde_json::Value::String(m.to_string());
         }
-        merged["maneuver"]["procedure"] = serde_json::to_value(procedure).expect("serialises");
+        // The file may replace the `maneuver` table with any value (`maneuver = 1`).
+        let serde_json::Value::Object(maneuver) = &mut merged["maneuver"] else {
+            return Err(config_err(format!(
+                "maneuver: expected a table of manoeuvre settings, found {}",
+                json_kind(&merged["maneuver"])
+            )));
+        };
+        maneuver.insert(
+            "procedure".into(),
+            serde_json::to_value(procedure).expect("serialises"),
+        );
         from_json_value(merged).map_err(config_err)
     }
 
@@ -577,6 +587,19 @@ fn is_ocd_key(key: &str) -> bool {
 fn matches_wheel(pattern: &str, k: &str) -> bool {
     let (head, tail) = pattern.split_once(".*.").unwrap_or((pattern, ""));
     k.starts_with(head) && k.ends_with(tail) && k.len() > head.len() + tail.len()
+}
+
+/// What kind of JSON value `v` is, for messages.
+fn json_kind(v: &serde_json::Value) -> &'static str {
+    use serde_json::Value;
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "a list",
+        Value::Object(_) => "a table",
+    }
 }
 
 /// Deserialises a setup, naming the key path of the first bad value.
