@@ -1,8 +1,6 @@
 // Chart glue: draws the Rust charts (plotters) on the page's canvases, turns mouse positions
 // into data points, and downloads each chart as PNG or SVG.
 
-export const STATUS = ['understeer', 'oversteer', 'infeasible', 'failed'];
-
 /** Data coordinates of a mouse event on a canvas drawn with `mapping`. */
 export function toData(canvas, mapping, event) {
   const r = canvas.getBoundingClientRect();
@@ -56,15 +54,16 @@ export function wireDownloads(card, canvas, name, svg) {
   });
 }
 
-/** Plain explanations of the phases of one run, for teaching. */
-export const PHASES = [
-  ['settle', 'Settle', 'The external forces F_x,ext = −m·a_x and F_z,ext = −m·(g̃ − 9.81) ramp in while the speed PID holds v. The tires now carry the loads of the target accelerations, but the car does not speed up or slow down.'],
-  ['step_test', 'Gain test', 'On the settled car a small steering step Δδ is applied and held. The lateral acceleration it produces gives the gain κ = Δa_y/Δδ, which sets the ramp rate δ̇ = (1 m/s³)/κ: slow enough to stay quasi-steady.'],
-  ['step_return', 'Return (reference)', 'The reference procedure steers back to straight and waits for a_y to decay before ramping.'],
-  ['wait_ramp', 'Wait', 'κ is known; the ramp starts on the next settled, calm sample.'],
-  ['ramp', 'Ramp', 'The steering rises at δ̇, so a_y rises at about 1 m/s³. The run watches for the understeer peak (a_y stops rising) and for open-loop instability (the yaw rate departs from a_y·cosβ/v).'],
-  ['stopped', 'Stop', 'The ramp ends. At a clean understeer peak (the car steady there) its a_y peak is the limit, corrected for side slip. Otherwise the stability search below decides.'],
-];
+/** Plain explanations of the phases of one run, for teaching, by phase name (the names of
+ *  `phaseNames()`, the Rust `Phase` enum's; a wasm test checks each key is one): [title, text]. */
+export const PHASES = {
+  settle: ['Settle', 'The external forces F_x,ext = −m·a_x and F_z,ext = −m·(g̃ − 9.81) ramp in while the speed PID holds v. The tires now carry the loads of the target accelerations, but the car does not speed up or slow down.'],
+  step_test: ['Gain test', 'On the settled car a small steering step Δδ is applied and held. The lateral acceleration it produces gives the gain κ = Δa_y/Δδ, which sets the ramp rate δ̇ = (1 m/s³)/κ: slow enough to stay quasi-steady.'],
+  step_return: ['Return (reference)', 'The reference procedure steers back to straight and waits for a_y to decay before ramping.'],
+  wait_ramp: ['Wait', 'κ is known; the ramp starts on the next settled, calm sample.'],
+  ramp: ['Ramp', 'The steering rises at δ̇, so a_y rises at about 1 m/s³. The run watches for the understeer peak (a_y stops rising) and for open-loop instability (the yaw rate departs from a_y·cosβ/v).'],
+  stopped: ['Stop', 'The ramp ends. At a clean understeer peak (the car steady there) its a_y peak is the limit, corrected for side slip. Otherwise the stability search below decides.'],
+};
 
 /** Why the ramp alone overshoots, and what the held-steering tests do (shown with them). */
 export const HOLD_NOTE = 'Why the ramp alone is not enough: where the limit is oversteer, the steady states end in a fold. ' +
@@ -74,6 +73,8 @@ export const HOLD_NOTE = 'Why the ramp alone is not enough: where the limit is o
   'watches whether a_y·cosβ and β settle (steady) or run away (leaving). The limit is the largest a_y the car holds: near ' +
   'the fold the steady a_y rises as a_f − c·√(δ_f − δ), fitted through the steady holds just below the smallest angle the car left.';
 
+/** Why a run stopped, by stop reason (the names of `stopReasonNames()`, the Rust
+ *  `StopReason` enum's; a wasm test checks the keys are exactly those). */
 export const STOP_REASONS = {
   peak_found: 'a_y had not risen for 2 s: the understeer peak was found',
   instability: 'the yaw error exceeded its threshold: open-loop instability (oversteer)',

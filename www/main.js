@@ -7,10 +7,15 @@
 import init, * as W from './pkg-st/gggv_web.js';
 import { Editor } from './editor.js';
 import { OcdEditor } from './ocd-editor.js';
-import { HOLD_NOTE, PHASES, STATUS, STOP_REASONS, nearest, toData, wireDownloads } from './charts.js';
+import { HOLD_NOTE, PHASES, STOP_REASONS, nearest, toData, wireDownloads } from './charts.js';
 
 const $ = (id) => document.getElementById(id);
-let STRIDE = 0; // values per run record: gz, v, ax, status, ay_corr, ay_body, beta, kappa, steps, sim_s, mu
+// The record layout and the names of the codes in it, from the wasm API (`recordLayout()`,
+// `statusNames()`, `phaseNames()`: the Rust enums), once the module is loaded.
+let STRIDE = 0; // values per run record
+let F = {}; // each field's offset in a record by name: F.gz_mps2, F.status, F.mu, …
+let STATUS_NAMES = []; // by status code
+let PHASE_NAMES = []; // by phase code
 /** The registry's models by name (`models()` of the wasm API): title, default dt, parameter kind. */
 let MODELS = new Map();
 
@@ -196,7 +201,7 @@ function edited(setup, parseErrors) {
   $('run-count').textContent = ok ? `${check.runs} runs` : '';
   editor.showErrors(errors);
   ocdEditor.showErrors(errors);
-  stepWarning(setup);
+  stepWarning(setup, check.coarse_step);
   $('run').disabled = !ok || app.running;
   $('run').title = ok ? '' : 'Fix the marked fields first.';
   if (ok) {
@@ -207,11 +212,11 @@ function edited(setup, parseErrors) {
   app.valid = ok;
 }
 
-/** The double-track model needs dt <= 2 ms above 40 m/s or at high vertical load. */
-function stepWarning(setup) {
-  const coarse = isOcd(setup.model) && setup.maneuver.dt_s > 0.002 + 1e-12;
-  const w = coarse && (setup.grid.v.max > 40 || setup.grid.gz.max > 12)
-    ? `Warning: dt = ${setup.maneuver.dt_s} s is too coarse for the double-track model above 40 m/s or g̃ = 12 m/s² (use ≤ 0.002 s).`
+/** The step limit the setup exceeds (`checkSetup`'s `coarse_step`, from the model registry):
+ *  the double-track model needs dt <= 2 ms above 40 m/s or at high vertical load. */
+function stepWarning(setup, limit) {
+  const w = limit
+    ? `Warning: dt = ${setup.maneuver.dt_s} s is too coarse for the double-track model above ${limit.v_mps} m/s or g̃ = ${limit.gz_mps2} m/s² (use ≤ ${limit.dt_max_s} s).`
     : '';
   $('run-warning').textContent = w;
 }
@@ -404,21 +409,21 @@ function sliceIndices(forKappa) {
   const mus = forKappa ? (mu === null ? app.grid.mu : [mu]) : shownMus();
   const out = [];
   for (let i = 0; i < app.records.length / STRIDE; i++) {
-    if (Number.isFinite(rec(i, 3)) && rec(i, 0) === gz && speeds.includes(rec(i, 1)) && mus.includes(rec(i, 10))) out.push(i);
+    if (Number.isFinite(rec(i, F.status)) && rec(i, F.gz_mps2) === gz && speeds.includes(rec(i, F.v_mps)) && mus.includes(rec(i, F.mu))) out.push(i);
   }
   return out;
 }
 
 function describe(i) {
-  const status = STATUS[rec(i, 3)];
-  const ay = rec(i, 4);
-  const k = rec(i, 7);
-  const mu = app.grid.mu.length > 1 || rec(i, 10) !== 1 ? `, μ = ${rec(i, 10)}` : '';
+  const status = STATUS_NAMES[rec(i, F.status)];
+  const ay = rec(i, F.ay_corr_mps2);
+  const k = rec(i, F.kappa_mps2_per_rad);
+  const mu = app.grid.mu.length > 1 || rec(i, F.mu) !== 1 ? `, μ = ${rec(i, F.mu)}` : '';
   const probe = i >= app.cube ? ' (adaptive probe)' : '';
-  return `v = ${rec(i, 1)} m/s, g̃ = ${rec(i, 0)} m/s²${mu}, a_x = ${rec(i, 2).toFixed(3)} m/s²${probe}: ${status}` +
+  return `v = ${rec(i, F.v_mps)} m/s, g̃ = ${rec(i, F.gz_mps2)} m/s²${mu}, a_x = ${rec(i, F.ax_mps2).toFixed(3)} m/s²${probe}: ${status}` +
     (Number.isFinite(ay) ? `, a_y,max = ${ay.toFixed(4)} m/s²` : '') +
     (Number.isFinite(k) ? `, κ = ${k.toFixed(2)} m/s²/rad` : '') +
-    `, ${rec(i, 8)} steps`;
+    `, ${rec(i, F.steps)} steps`;
 }
 
 function wireCharts() {
@@ -426,8 +431,8 @@ function wireCharts() {
   const pickGg = (e) => {
     const p = toData(gg, app.mappings.gg ?? {}, e);
     if (!p.inside) return -1;
-    const ayOf = (i) => (Number.isFinite(rec(i, 4)) ? Math.sign(p.x || 1) * rec(i, 4) : 0);
-    return nearest(sliceIndices(false), p, app.mappings.gg, ayOf, (i) => rec(i, 2));
+    const ayOf = (i) => (Number.isFinite(rec(i, F.ay_corr_mps2)) ? Math.sign(p.x || 1) * rec(i, F.ay_corr_mps2) : 0);
+    return nearest(sliceIndices(false), p, app.mappings.gg, ayOf, (i) => rec(i, F.ax_mps2));
   };
   gg.addEventListener('mousemove', (e) => {
     const i = pickGg(e);
@@ -443,7 +448,8 @@ function wireCharts() {
   const pickKappa = (e) => {
     const p = toData(kc, app.mappings.kappa ?? {}, e);
     if (!p.inside) return -1;
-    return nearest(sliceIndices(true).filter((i) => Number.isFinite(rec(i, 7))), p, app.mappings.kappa, (i) => rec(i, 2), (i) => rec(i, 7));
+    const kappaOf = (i) => rec(i, F.kappa_mps2_per_rad);
+    return nearest(sliceIndices(true).filter((i) => Number.isFinite(kappaOf(i))), p, app.mappings.kappa, (i) => rec(i, F.ax_mps2), kappaOf);
   };
   kc.addEventListener('mousemove', (e) => {
     const i = pickKappa(e);
@@ -541,8 +547,10 @@ function showSingle(m) {
   const present = new Set(m.phase);
   const list = $('phase-notes');
   list.replaceChildren();
-  PHASES.forEach(([key, title, text], code) => {
-    if (!present.has(code)) return;
+  // Explained in the order of the phases (the phase codes index `phaseNames()`).
+  PHASE_NAMES.forEach((key, code) => {
+    if (!present.has(code) || !PHASES[key]) return;
+    const [title, text] = PHASES[key];
     const li = document.createElement('li');
     li.className = `phase-${key}`;
     const b = document.createElement('b');
@@ -593,7 +601,11 @@ function showHolds(r) {
 
 async function main() {
   await init();
-  STRIDE = W.recordStride();
+  const layout = JSON.parse(W.recordLayout());
+  STRIDE = layout.stride;
+  F = layout.offsets;
+  STATUS_NAMES = W.statusNames();
+  PHASE_NAMES = W.phaseNames();
   MODELS = new Map(JSON.parse(W.models()).map((m) => [m.name, m]));
   for (const m of MODELS.values()) if (m.listed) $('model').append(new Option(m.title, m.name));
   $('model').addEventListener('change', () => applySetup(loadModel($('model').value)));

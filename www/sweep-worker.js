@@ -13,7 +13,7 @@
 let wasm = null;
 let job = null; // the last finished (or running) SweepJob, kept for single runs
 let threads = 1;
-let STRIDE = 0; // values per run record (gggv-web RECORD_STRIDE), once the module is loaded
+let layout = null; // the record layout (`recordLayout()`: stride and offsets), once the module is loaded
 const cancelled = new Set();
 
 // Set before the first await, or the first message is lost.
@@ -47,7 +47,7 @@ async function init({ mode, threads: n }) {
   const url = mode === 'threads' ? './pkg-mt/gggv_web.js' : './pkg-st/gggv_web.js';
   wasm = await import(url);
   await wasm.default();
-  STRIDE = wasm.recordStride();
+  layout = JSON.parse(wasm.recordLayout());
   if (mode === 'threads') {
     threads = n;
     await wasm.initThreadPool(n);
@@ -69,7 +69,7 @@ async function sweep({ id, setup }) {
   // Records posted: the run index, then its record. `total` grows with every adaptive round.
   const post = (records) => {
     if (records.length) self.postMessage({ type: 'records', id, records, total: current.len, rounds: current.rounds }, [records.buffer]);
-    return records.length / (STRIDE + 1);
+    return records.length / (layout.stride + 1);
   };
   let done = 0;
   if (threads > 1) {
@@ -132,8 +132,8 @@ async function bench({ id, setups }) {
       const t0 = performance.now();
       const rec = one.benchRun(0);
       const ms = performance.now() - t0;
-      steps = rec[8];
-      best = Math.min(best, (ms * 1000) / rec[8]);
+      steps = rec[layout.offsets.steps];
+      best = Math.min(best, (ms * 1000) / steps);
     }
     if (steps < 1000) {
       // The run ended at once (a diverging model): time plain steps instead, as the CLI does.

@@ -62,11 +62,34 @@ pub struct Entry {
     pub schema: Schema,
     /// Whether `--model` and the page list it (`ocd-file` is reached by giving a file).
     pub listed: bool,
+    /// Where a step longer than the default loses accuracy, if anywhere: what the CLI's and
+    /// the page's dt warning read ([`Entry::coarse_step`]).
+    pub step_limit: Option<StepLimit>,
     /// The model's changes to the gggv procedure's preset (see
     /// [`Entry::maneuver_defaults`]).
     #[serde(skip)]
     gggv_tuning: fn(&mut ManeuverSettings),
 }
+
+/// Where a model needs a step of at most `dt_max_s`: above `v_mps` or above `gz_mps2`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct StepLimit {
+    /// The longest accurate step there [s].
+    pub dt_max_s: f64,
+    /// The speed above which the limit applies [m/s].
+    pub v_mps: f64,
+    /// The vertical acceleration g̃ above which the limit applies [m/s²].
+    pub gz_mps2: f64,
+}
+
+/// The double-track model loses accuracy above 40 m/s, and under high vertical load, with
+/// steps over 2 ms (spec §8.10; at g̃ = 14, 40 m/s, 4 ms it reports a false oversteer; about
+/// 7 % yaw-rate error at 80 m/s with 4 ms: the README's step-size check).
+pub const OCD_STEP_LIMIT: StepLimit = StepLimit {
+    dt_max_s: 0.002,
+    v_mps: 40.0,
+    gz_mps2: 12.0,
+};
 
 /// gggv starts the PID at once on the validation model, which has no start-up transient (the
 /// 0.1 s coast of the reference only costs a speed error the PID must recover).
@@ -91,6 +114,7 @@ const fn ocd_builtin(name: &'static str, title: &'static str) -> Entry {
         default_dt_s: 0.002,
         schema: Schema::Ocd { base: Some(name) },
         listed: true,
+        step_limit: Some(OCD_STEP_LIMIT),
         gggv_tuning: ocd_tuning,
     }
 }
@@ -102,6 +126,7 @@ pub const VALIDATION: Entry = Entry {
     default_dt_s: 0.004,
     schema: Schema::Validation,
     listed: true,
+    step_limit: None,
     gggv_tuning: validation_tuning,
 };
 
@@ -130,6 +155,7 @@ pub const MODELS: &[Entry] = &[
         default_dt_s: 0.002,
         schema: Schema::Ocd { base: None },
         listed: false,
+        step_limit: Some(OCD_STEP_LIMIT),
         gggv_tuning: ocd_tuning,
     },
 ];
@@ -167,6 +193,15 @@ impl Entry {
             (self.gggv_tuning)(&mut m);
         }
         m
+    }
+
+    /// The step limit that a run with step `dt_s` up to speed `v_max_mps` and vertical
+    /// acceleration `gz_max_mps2` exceeds, if any: the one test behind the CLI's and the
+    /// page's dt warning.
+    pub fn coarse_step(&self, dt_s: f64, v_max_mps: f64, gz_max_mps2: f64) -> Option<StepLimit> {
+        self.step_limit.filter(|l| {
+            dt_s > l.dt_max_s + 1e-12 && (v_max_mps > l.v_mps || gz_max_mps2 > l.gz_mps2)
+        })
     }
 
     /// Whether this is an OCD double-track model.
@@ -216,7 +251,7 @@ impl Params {
                 if axles != FrictionAxles::Both {
                     return Err(Error::invalid(
                         "grid.mu_axles",
-                        format!("{axles:?}").to_lowercase(),
+                        axles.as_str(),
                         "the validation model has one force circle, so μ scales it whole: use \
                          \"both\" (per-axle μ needs a double-track model)",
                     ));
@@ -271,9 +306,27 @@ mod tests {
                 "params": "ocd",
                 "base": "ocd-mf52",
                 "listed": true,
+                "step_limit": {"dt_max_s": 0.002, "v_mps": 40.0, "gz_mps2": 12.0},
             })
         );
         let json = serde_json::to_value(VALIDATION).unwrap();
         assert_eq!(json["params"], "validation");
+        assert_eq!(json["step_limit"], serde_json::Value::Null);
+    }
+
+    /// The dt warning: only a double-track model, only a step over 2 ms, only above 40 m/s
+    /// or g̃ = 12 m/s².
+    #[test]
+    fn coarse_steps_are_found_where_the_limit_applies() {
+        let ocd = find("ocd-mf52").unwrap();
+        assert_eq!(ocd.coarse_step(0.004, 50.0, 9.81), Some(OCD_STEP_LIMIT));
+        assert_eq!(ocd.coarse_step(0.004, 40.0, 12.5), Some(OCD_STEP_LIMIT));
+        assert_eq!(ocd.coarse_step(0.004, 40.0, 12.0), None);
+        assert_eq!(ocd.coarse_step(0.002, 80.0, 20.0), None);
+        assert_eq!(
+            find("ocd-file").unwrap().coarse_step(0.003, 41.0, 9.81),
+            Some(OCD_STEP_LIMIT)
+        );
+        assert_eq!(VALIDATION.coarse_step(0.01, 80.0, 20.0), None);
     }
 }

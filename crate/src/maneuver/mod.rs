@@ -64,8 +64,22 @@ fn one() -> f64 {
 }
 
 /// How a run ended, as written to the CSV.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    Serialize,
+    Deserialize,
+    strum::IntoStaticStr,
+    strum::VariantNames,
+    strum::VariantArray,
+    strum::EnumCount,
+)]
 #[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
 pub enum Status {
     /// The ramp ended at the a_y peak (front-axle saturation) or another limit of the car.
     Understeer,
@@ -79,14 +93,9 @@ pub enum Status {
 }
 
 impl Status {
-    /// The CSV spelling.
+    /// The CSV spelling (serde's, from the one name table of the derives).
     pub fn as_str(self) -> &'static str {
-        match self {
-            Status::Understeer => "understeer",
-            Status::Oversteer => "oversteer",
-            Status::Infeasible => "infeasible",
-            Status::Failed => "failed",
-        }
+        self.into()
     }
 
     /// Whether the run found a limit (understeer or oversteer).
@@ -96,8 +105,21 @@ impl Status {
 }
 
 /// Why the run stopped.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    strum::IntoStaticStr,
+    strum::VariantNames,
+    strum::VariantArray,
+    strum::EnumCount,
+)]
 #[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
 pub enum StopReason {
     /// a_y had not risen for `no_increase_s`: the peak was found.
     PeakFound,
@@ -126,28 +148,28 @@ pub enum StopReason {
 }
 
 impl StopReason {
-    /// The snake_case spelling used in JSON and in the time series.
+    /// The snake_case spelling used in JSON and in the time series (serde's).
     pub fn as_str(self) -> &'static str {
-        match self {
-            StopReason::PeakFound => "peak_found",
-            StopReason::Instability => "instability",
-            StopReason::SteeringLimit => "steering_limit",
-            StopReason::SpeedLost => "speed_lost",
-            StopReason::TimeLimit => "time_limit",
-            StopReason::KappaNotPositive => "kappa_not_positive",
-            StopReason::KappaNotSteady => "kappa_not_steady",
-            StopReason::NonFinite => "non_finite",
-            StopReason::Diverged => "diverged",
-            StopReason::NoStableSample => "no_stable_sample",
-            StopReason::Cancelled => "cancelled",
-            StopReason::NoSteadyState => "no_steady_state",
-        }
+        self.into()
     }
 }
 
 /// Phase of the manoeuvre a sample belongs to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    strum::IntoStaticStr,
+    strum::VariantNames,
+    strum::VariantArray,
+    strum::EnumCount,
+)]
 #[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
 pub enum Phase {
     /// External forces ramp in, the PID holds v, δ = 0.
     Settle,
@@ -166,17 +188,9 @@ pub enum Phase {
 }
 
 impl Phase {
-    /// The snake_case spelling used in the time-series CSV.
+    /// The snake_case spelling used in the time-series CSV (serde's).
     pub fn as_str(self) -> &'static str {
-        match self {
-            Phase::Settle => "settle",
-            Phase::StepTest => "step_test",
-            Phase::StepReturn => "step_return",
-            Phase::WaitRamp => "wait_ramp",
-            Phase::Ramp => "ramp",
-            Phase::Stopped => "stopped",
-            Phase::Hold => "hold",
-        }
+        self.into()
     }
 }
 

@@ -18,8 +18,26 @@ pub const G_MPS2: f64 = 9.81;
 pub const WHEELS: [&str; 4] = ["FL", "FR", "RL", "RR"];
 
 /// The tires a friction scale μ applies to (`grid.mu_axles`); the others keep λ = 1.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+///
+/// Its names (`both`, `front`, `rear`) are serde's and strum's from one rule: [`FromStr`],
+/// [`FrictionAxles::NAMES`] and `as_str` read the derived table.
+///
+/// [`FromStr`]: std::str::FromStr
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    serde::Serialize,
+    serde::Deserialize,
+    strum::IntoStaticStr,
+    strum::VariantNames,
+    strum::VariantArray,
+)]
 #[serde(rename_all = "lowercase")]
+#[strum(serialize_all = "lowercase")]
 pub enum FrictionAxles {
     /// All four tires (the default).
     #[default]
@@ -32,7 +50,12 @@ pub enum FrictionAxles {
 
 impl FrictionAxles {
     /// The names `--mu-axles` and the setup accept.
-    pub const NAMES: [&'static str; 3] = ["both", "front", "rear"];
+    pub const NAMES: &'static [&'static str] = <Self as strum::VariantNames>::VARIANTS;
+
+    /// The name of `self` (one of [`FrictionAxles::NAMES`]).
+    pub fn as_str(self) -> &'static str {
+        self.into()
+    }
 
     /// The friction scale of each wheel (FL, FR, RL, RR) for an axle scale μ.
     pub fn wheel_scales(self, mu: f64) -> [f64; 4] {
@@ -48,16 +71,17 @@ impl std::str::FromStr for FrictionAxles {
     type Err = crate::Error;
 
     fn from_str(s: &str) -> crate::Result<Self> {
-        match s {
-            "both" => Ok(FrictionAxles::Both),
-            "front" => Ok(FrictionAxles::Front),
-            "rear" => Ok(FrictionAxles::Rear),
-            _ => Err(crate::Error::invalid(
-                "axles",
-                format!("{s:?}"),
-                format!("allowed: {}", FrictionAxles::NAMES.join(", ")),
-            )),
-        }
+        <Self as strum::VariantArray>::VARIANTS
+            .iter()
+            .copied()
+            .find(|a| a.as_str() == s)
+            .ok_or_else(|| {
+                crate::Error::invalid(
+                    "axles",
+                    format!("{s:?}"),
+                    format!("allowed: {}", FrictionAxles::NAMES.join(", ")),
+                )
+            })
     }
 }
 

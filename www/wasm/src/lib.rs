@@ -22,7 +22,9 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use wasm_bindgen::prelude::*;
 
 pub use charts::*;
-pub use records::RECORD_STRIDE;
+pub use records::{
+    phase_names, record_layout, status_names, stop_reason_names, Field, RECORD_STRIDE,
+};
 
 #[cfg(feature = "threads")]
 pub use wasm_bindgen_rayon::init_thread_pool;
@@ -39,12 +41,6 @@ fn parse_setup(json: &str) -> Result<Setup, gggv::Error> {
 #[wasm_bindgen(js_name = hasThreads)]
 pub fn has_threads() -> bool {
     cfg!(feature = "threads")
-}
-
-/// The number of values per run in the records [`SweepJob::run_batch`] returns.
-#[wasm_bindgen(js_name = recordStride)]
-pub fn record_stride() -> usize {
-    RECORD_STRIDE
 }
 
 /// The default setup of a model and procedure, as JSON.
@@ -88,17 +84,25 @@ struct Checked {
     field: Option<String>,
     message: Option<String>,
     runs: usize,
+    /// The model's step limit that the setup's dt exceeds over its grid, if any (the
+    /// registry's `coarse_step`: what the page's dt warning says).
+    coarse_step: Option<registry::StepLimit>,
 }
 
-/// Checks a setup (JSON). Returns `{ok, field, message, runs}` as JSON; never throws.
+/// Checks a setup (JSON). Returns `{ok, field, message, runs, coarse_step}` as JSON; never
+/// throws.
 #[wasm_bindgen(js_name = checkSetup)]
 pub fn check_setup(json: &str) -> String {
-    let checked = match parse_setup(json).and_then(|s| Prepared::new(&s)) {
-        Ok(p) => Checked {
+    let checked = match parse_setup(json).and_then(|s| Ok((Prepared::new(&s)?, s))) {
+        Ok((p, s)) => Checked {
             ok: true,
             field: None,
             message: None,
             runs: p.len(),
+            coarse_step: s
+                .model_entry()
+                .ok()
+                .and_then(|e| e.coarse_step(s.maneuver.dt_s, s.grid.v.max, s.grid.gz.max)),
         },
         Err(e) => Checked {
             ok: false,
@@ -108,6 +112,7 @@ pub fn check_setup(json: &str) -> String {
             },
             message: Some(e.to_string()),
             runs: 0,
+            coarse_step: None,
         },
     };
     serde_json::to_string(&checked).expect("serialises")
@@ -596,8 +601,10 @@ mod tests {
             assert_eq!(csv, cli, "batch {batch}");
             assert_eq!(records.len(), 29);
             // The cube first (grid order), the probes after it.
-            assert_eq!(records[0][2], -30.0);
-            assert!(records[10..].iter().all(|r| r[1] == 40.0 && r[0] == 9.81));
+            assert_eq!(Field::AxMps2.in_record(&records[0]), -30.0);
+            assert!(records[10..]
+                .iter()
+                .all(|r| Field::VMps.in_record(r) == 40.0 && Field::GzMps2.in_record(r) == 9.81));
         }
     }
 
@@ -617,22 +624,41 @@ mod tests {
         );
     }
 
-    /// A μ sweep: each record carries its μ (index 10), in grid order g̃, μ, v, a_x.
+    /// A μ sweep: each record carries its μ, in grid order g̃, μ, v, a_x.
     #[test]
     fn records_carry_mu() {
         let setup = r#"{"grid": {"gz": "9.81", "mu": "0.6:1:3", "v": "40", "ax": "-30:20:6"}}"#;
         assert_eq!(checked(setup)["ok"], true);
         let (records, csv) = run_in_batches(setup, 5);
         assert_eq!(records.len(), 3 * 6);
-        let mus: Vec<f64> = records.iter().map(|r| r[10]).collect();
+        let mus: Vec<f64> = records.iter().map(|r| Field::Mu.in_record(r)).collect();
         assert_eq!(&mus[..6], &[0.6; 6]);
         assert_eq!(&mus[12..], &[1.0; 6]);
         assert!(csv.starts_with(export::CSV_HEADER_MU));
-        // The validation model's circle of radius 20 μ at a_x = 0 (index 4 is a_y,corr).
-        for r in records.iter().filter(|r| r[2] == 0.0) {
-            let exact = ((20.0 * r[10]).powi(2) - 4.0_f64).sqrt();
-            assert!((r[4] - exact).abs() < 1e-9, "{r:?}");
+        // The validation model's circle of radius 20 μ at a_x = 0.
+        for r in records.iter().filter(|r| Field::AxMps2.in_record(r) == 0.0) {
+            let exact = ((20.0 * Field::Mu.in_record(r)).powi(2) - 4.0_f64).sqrt();
+            assert!(
+                (Field::AyCorrMps2.in_record(r) - exact).abs() < 1e-9,
+                "{r:?}"
+            );
         }
+    }
+
+    /// The page's dt warning comes from the registry's step limit, with its numbers.
+    #[test]
+    fn a_coarse_step_is_reported_with_its_limit() {
+        let c = checked(
+            r#"{"model": "ocd-mf52", "maneuver": {"dt_s": 0.004},
+            "grid": {"gz": "9.81", "v": "50", "ax": "0"}}"#,
+        );
+        assert_eq!(c["ok"], true);
+        assert_eq!(
+            c["coarse_step"],
+            serde_json::json!({"dt_max_s": 0.002, "v_mps": 40.0, "gz_mps2": 12.0})
+        );
+        let c = checked(r#"{"model": "ocd-mf52", "grid": {"gz": "9.81", "v": "50", "ax": "0"}}"#);
+        assert_eq!(c["coarse_step"], serde_json::Value::Null);
     }
 
     /// Errors name their field, so the page marks it.

@@ -407,17 +407,19 @@ fn cmd_export(a: ExportArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// The double-track model loses accuracy above 40 m/s, and under high vertical load, with
-/// steps over 2 ms (spec §8.10; at g̃ = 14, 40 m/s, 4 ms it reports a false oversteer).
+/// Warns when the model's registry entry says the step is too coarse up to `v_max` and
+/// `gz_max` ([`gggv::registry::Entry::coarse_step`]).
 fn warn_about_step(setup: &Setup, v_max: f64, gz_max: f64) {
-    let coarse =
-        setup.model_entry().is_ok_and(|e| e.is_ocd()) && setup.maneuver.dt_s > 0.002 + 1e-12;
-    if coarse && (v_max > 40.0 || gz_max > 12.0) {
+    let limit = setup
+        .model_entry()
+        .ok()
+        .and_then(|e| e.coarse_step(setup.maneuver.dt_s, v_max, gz_max));
+    if let Some(l) = limit {
         eprintln!(
             "warning: dt = {} s with v up to {v_max} m/s and g̃ up to {gz_max} m/s²: the double-track model \
-             needs dt <= 0.002 s above 40 m/s or g̃ = 12 m/s² to be accurate (about 7 % yaw-rate error at \
+             needs dt <= {} s above {} m/s or g̃ = {} m/s² to be accurate (about 7 % yaw-rate error at \
              80 m/s with 4 ms); see the README's step-size check",
-            setup.maneuver.dt_s
+            setup.maneuver.dt_s, l.dt_max_s, l.v_mps, l.gz_mps2
         );
     }
 }

@@ -1,6 +1,7 @@
 //! The g-g slice: a_x over a_y for one (v, g̃, μ), mirrored to both sides, points by status;
 //! several speeds or friction scales overlaid in colours.
 
+use gggv::maneuver::Status;
 use gggv::num::max_of;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -116,7 +117,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
                     PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
                 });
         }
-        let under = at_v().filter(|r| r.status == 0 && r.ay.is_finite());
+        let under = at_v().filter(|r| r.status == Status::Understeer && r.ay.is_finite());
         chart
             .draw_series(under.flat_map(|r| {
                 [
@@ -125,7 +126,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
                 ]
             }))
             .map_err(draw_error)?;
-        let over = at_v().filter(|r| r.status == 1 && r.ay.is_finite());
+        let over = at_v().filter(|r| r.status == Status::Oversteer && r.ay.is_finite());
         chart
             .draw_series(over.flat_map(|r| {
                 [
@@ -134,13 +135,13 @@ pub(crate) fn draw<DB: DrawingBackend>(
                 ]
             }))
             .map_err(draw_error)?;
-        let infeasible = at_v().filter(|r| r.status == 2);
+        let infeasible = at_v().filter(|r| r.status == Status::Infeasible);
         chart
             .draw_series(
                 infeasible.map(|r| Cross::new((0.0, r.ax), 4, RGBColor(200, 0, 0).stroke_width(2))),
             )
             .map_err(draw_error)?;
-        let failed = at_v().filter(|r| r.status == 3);
+        let failed = at_v().filter(|r| r.status == Status::Failed);
         chart
             .draw_series(
                 failed.map(|r| Cross::new((0.0, r.ax), 4, RGBColor(120, 120, 120).stroke_width(1))),
@@ -164,7 +165,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .map_err(draw_error)?
         .label("infeasible a_x (at a_y = 0)")
         .legend(move |(x, y)| Cross::new((x + 9, y), 4, red.stroke_width(2)));
-    if slice.iter().any(|r| r.status == 3) {
+    if slice.iter().any(|r| r.status == Status::Failed) {
         chart
             .draw_series(std::iter::empty::<Cross<(f64, f64), i32>>())
             .map_err(draw_error)?

@@ -1,5 +1,6 @@
 //! The lateral-acceleration gain inspector: κ over a_x, one line per speed (paper Fig. 6).
 
+use crate::records::Field;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -68,10 +69,14 @@ pub(crate) fn draw<DB: DrawingBackend>(
     }
     if let Some(i) = o.highlight {
         if let Some(r) = records.chunks_exact(crate::RECORD_STRIDE).nth(i) {
-            if r[7].is_finite() {
+            let (ax, kappa) = (
+                Field::AxMps2.in_record(r),
+                Field::KappaMps2PerRad.in_record(r),
+            );
+            if kappa.is_finite() {
                 chart
                     .draw_series(std::iter::once(Circle::new(
-                        (r[2], r[7]),
+                        (ax, kappa),
                         7,
                         BLACK.stroke_width(2),
                     )))

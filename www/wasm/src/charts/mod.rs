@@ -13,7 +13,8 @@ use plotters_canvas::CanvasBackend;
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
-use crate::records::RECORD_STRIDE;
+use crate::records::{status_of, Field, RECORD_STRIDE};
+use gggv::maneuver::Status;
 
 /// A run as the charts see it.
 #[derive(Clone, Copy, Debug)]
@@ -22,15 +23,14 @@ pub(crate) struct RunPoint {
     pub mu: f64,
     pub v: f64,
     pub ax: f64,
-    /// 0 understeer, 1 oversteer, 2 infeasible, 3 failed.
-    pub status: u8,
+    pub status: Status,
     pub ay: f64,
     pub kappa: f64,
 }
 
 impl RunPoint {
     pub fn feasible(&self) -> bool {
-        self.status <= 1 && self.ay.is_finite()
+        self.status.is_feasible() && self.ay.is_finite()
     }
 
     /// Whether the run belongs to the g̃ and (when given) the μ of a chart.
@@ -57,15 +57,15 @@ fn one_mu() -> Vec<f64> {
 pub(crate) fn parse_records(records: &[f64]) -> Vec<RunPoint> {
     records
         .chunks_exact(RECORD_STRIDE)
-        .filter(|r| r[3].is_finite())
-        .map(|r| RunPoint {
-            gz: r[0],
-            mu: r[10],
-            v: r[1],
-            ax: r[2],
-            status: r[3] as u8,
-            ay: r[4],
-            kappa: r[7],
+        .filter_map(|r| Some((r, status_of(Field::Status.in_record(r))?)))
+        .map(|(r, status)| RunPoint {
+            gz: Field::GzMps2.in_record(r),
+            mu: Field::Mu.in_record(r),
+            v: Field::VMps.in_record(r),
+            ax: Field::AxMps2.in_record(r),
+            status,
+            ay: Field::AyCorrMps2.in_record(r),
+            kappa: Field::KappaMps2PerRad.in_record(r),
         })
         .collect()
 }

@@ -1,18 +1,22 @@
 //! One run's time series in stacked panels, with its phases shaded.
 
+use gggv::maneuver::Phase;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use strum::EnumCount;
 
 use super::{draw_error, extent, finite_range, padded, DrawResult, Mapping};
 
-/// Shading of each phase code (settle, step test, step return, wait, ramp, stopped).
-const PHASE_COLORS: [RGBColor; 6] = [
+/// Shading of each phase code, in [`Phase`] order (settle, step test, step return, wait,
+/// ramp, stopped, hold): one per phase, so a new phase needs its colour here.
+const PHASE_COLORS: [RGBColor; Phase::COUNT] = [
     RGBColor(238, 238, 238),
     RGBColor(255, 236, 200),
     RGBColor(255, 245, 225),
     RGBColor(225, 240, 255),
     RGBColor(220, 245, 225),
     RGBColor(250, 215, 215),
+    RGBColor(235, 225, 250),
 ];
 
 /// (column index, label) of each panel, top to bottom.
