@@ -290,6 +290,27 @@ test('bad input is shown at the field and nothing runs until it is fixed', async
   }
 });
 
+test('a coarse step on the double-track model is warned about with the registry\'s limits', async () => {
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    await page.click('details.advanced > summary'); // the manoeuvre settings
+    await page.fill('[id="f-maneuver.dt_s"]', '0.004');
+    assert.equal(await page.textContent('#run-warning'), '', 'the validation model has no step limit');
+    await page.selectOption('#model', 'ocd-mf52');
+    await page.click('details.advanced > summary');
+    await page.fill('[id="f-maneuver.dt_s"]', '0.004');
+    await page.fill('[id="f-grid.v.max"]', '50');
+    assert.equal(await page.textContent('#run-warning'),
+      'Warning: dt = 0.004 s is too coarse for the double-track model above 40 m/s or g̃ = 12 m/s² (use ≤ 0.002 s).');
+    await page.fill('[id="f-maneuver.dt_s"]', '0.002');
+    assert.equal(await page.textContent('#run-warning'), '');
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
 test('cancel stops a long sweep within a fraction of a second', async () => {
   const b = await browser();
   try {
