@@ -3,7 +3,7 @@
 //! names by `statusNames()` and `phaseNames()`, from the core's enums), and the columns of a
 //! single run's time series.
 
-use gggv::maneuver::{Phase, RunResult, Status, StopReason, TimeSeries};
+use gggv::maneuver::{Phase, RunResult, Sample, Status, StopReason, TimeSeries};
 use serde::Serialize;
 use strum::{EnumCount, VariantArray, VariantNames};
 use wasm_bindgen::prelude::*;
@@ -145,38 +145,55 @@ pub struct SingleRun {
     phase: Vec<u8>,
 }
 
-/// Column order of [`SingleRun::column`].
-const COLUMNS: [&str; 9] = [
-    "t_s",
-    "delta_rad",
-    "ay_mps2",
-    "yaw_err_radps",
-    "v_mps",
-    "torque_nm",
-    "ext_force_x_n",
-    "ax_mps2",
-    "yaw_err_rate_radps2",
-];
+/// The columns of a [`SingleRun`], in column order: each named by its `Sample` JSON name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, strum::IntoStaticStr, VariantArray, EnumCount)]
+#[strum(serialize_all = "snake_case")]
+pub enum Column {
+    /// Time [s].
+    #[strum(serialize = "t_s")]
+    TS,
+    /// Steering request δ [rad].
+    DeltaRad,
+    /// Body a_y [m/s²].
+    AyMps2,
+    /// Yaw error e [rad/s].
+    YawErrRadps,
+    /// Speed [m/s].
+    VMps,
+    /// PID torque [N·m].
+    TorqueNm,
+    /// External force along x [N].
+    #[strum(serialize = "ext_force_x_n")]
+    ExtForceXN,
+    /// Body a_x [m/s²].
+    AxMps2,
+    /// Yaw-error rate ė [rad/s²].
+    YawErrRateRadps2,
+}
+
+impl Column {
+    /// The column's value in sample `s`.
+    pub fn of(self, s: &Sample) -> f64 {
+        match self {
+            Column::TS => s.t_s,
+            Column::DeltaRad => s.delta_rad,
+            Column::AyMps2 => s.ay_mps2,
+            Column::YawErrRadps => s.yaw_err_radps,
+            Column::VMps => s.v_mps,
+            Column::TorqueNm => s.torque_nm,
+            Column::ExtForceXN => s.ext_force_x_n,
+            Column::AxMps2 => s.ax_mps2,
+            Column::YawErrRateRadps2 => s.yaw_err_rate_radps2,
+        }
+    }
+}
 
 /// Collects the columns of `ts`.
 pub fn series(r: &RunResult, ts: &TimeSeries) -> SingleRun {
-    let mut columns = vec![Vec::with_capacity(ts.samples.len()); COLUMNS.len()];
-    for s in &ts.samples {
-        let values = [
-            s.t_s,
-            s.delta_rad,
-            s.ay_mps2,
-            s.yaw_err_radps,
-            s.v_mps,
-            s.torque_nm,
-            s.ext_force_x_n,
-            s.ax_mps2,
-            s.yaw_err_rate_radps2,
-        ];
-        for (c, v) in columns.iter_mut().zip(values) {
-            c.push(v);
-        }
-    }
+    let columns = Column::VARIANTS
+        .iter()
+        .map(|c| ts.samples.iter().map(|s| c.of(s)).collect())
+        .collect();
     SingleRun {
         result: serde_json::to_string(r).expect("serialises"),
         columns,
@@ -195,7 +212,10 @@ impl SingleRun {
     /// Column names, in the order of [`SingleRun::column`].
     #[wasm_bindgen(js_name = columnNames)]
     pub fn column_names() -> Vec<String> {
-        COLUMNS.iter().map(|s| s.to_string()).collect()
+        Column::VARIANTS
+            .iter()
+            .map(|&c| <&str>::from(c).to_string())
+            .collect()
     }
 
     /// Column `i` (see `columnNames`).
@@ -303,6 +323,35 @@ mod tests {
         }
         assert_eq!(Field::Mu.in_record(&record), 0.8);
         assert_eq!(Field::Status.in_record(&record), 0.0, "understeer");
+    }
+
+    /// The time-series columns are named by the `Sample` JSON fields they hold.
+    #[test]
+    fn the_columns_name_the_samples_json_fields() {
+        let setup = gggv::setup::Setup::from_text(
+            r#"{"grid": {"gz": "9.81", "v": "40", "ax": "0"}}"#,
+            "test",
+            None,
+            None,
+        )
+        .unwrap();
+        let prepared = gggv::sweep::Prepared::new(&setup).unwrap();
+        let mut ts = TimeSeries::default();
+        let r = prepared.run_one(0, Some(&mut ts), None);
+        let run = series(&r, &ts);
+        let names = SingleRun::column_names();
+        assert_eq!(names.len(), Column::COUNT);
+        let n = ts.samples.len();
+        assert!(n > 10);
+        for (i, name) in names.iter().enumerate() {
+            let column = run.column(i);
+            assert_eq!(column.len(), n, "{name}");
+            for (k, s) in ts.samples.iter().enumerate().step_by(n / 7) {
+                let json = serde_json::to_value(s).unwrap();
+                let v = json[name.as_str()].as_f64();
+                assert_eq!(v, Some(column[k]), "{name} of sample {k}");
+            }
+        }
     }
 
     /// The keys of a `{ key: …, }` object literal `name` in a JS file (one key a line).

@@ -1,5 +1,6 @@
 //! One run's time series in stacked panels, with its phases shaded.
 
+use crate::records::Column;
 use gggv::maneuver::Phase;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -20,13 +21,13 @@ const PHASE_COLORS: [RGBColor; Phase::COUNT] = [
 ];
 
 /// (column index, label) of each panel, top to bottom.
-const PANELS: [(usize, &str); 6] = [
-    (1, "steering δ [rad]"),
-    (2, "a_y [m/s²]"),
-    (3, "yaw error e [rad/s]"),
-    (4, "speed v [m/s]"),
-    (5, "PID torque [N·m]"),
-    (6, "F_x,ext [N]"),
+const PANELS: [(Column, &str); 6] = [
+    (Column::DeltaRad, "steering δ [rad]"),
+    (Column::AyMps2, "a_y [m/s²]"),
+    (Column::YawErrRadps, "yaw error e [rad/s]"),
+    (Column::VMps, "speed v [m/s]"),
+    (Column::TorqueNm, "PID torque [N·m]"),
+    (Column::ExtForceXN, "F_x,ext [N]"),
 ];
 
 /// The spans of constant phase: (phase code, first index, last index).
@@ -54,8 +55,11 @@ pub(crate) fn draw<DB: DrawingBackend>(
             flat.len()
         ));
     }
-    let column = |i: usize| -> &[f64] { flat.get(i * n..(i + 1) * n).unwrap_or(&[]) };
-    let t = column(0);
+    let column = |c: Column| -> &[f64] {
+        let i = c as usize;
+        flat.get(i * n..(i + 1) * n).unwrap_or(&[])
+    };
+    let t = column(Column::TS);
     let t_end = t.last().copied().unwrap_or(1.0).max(1e-3);
     let spans = spans(phase);
     let panels = root.split_evenly((PANELS.len(), 1));
