@@ -322,7 +322,7 @@ enum Stage<M> {
     /// κ is known; the ramp starts from `delta` on a settled, calm car.
     WaitRamp { delta: f64 },
     /// δ rises at δ̇.
-    Ramp(Box<Ramp<M>>),
+    Ramp(Ramp<M>),
 }
 
 impl<M> Stage<M> {
@@ -337,12 +337,13 @@ impl<M> Stage<M> {
     }
 }
 
-/// How the stepping loop ended.
+/// How the stepping loop ended (built once per run, so its size does not matter).
+#[allow(clippy::large_enum_variant)]
 enum End<M> {
     /// Before or without a ramp result.
     Plain(Status, StopReason),
     /// The ramp ended.
-    Ramp(RampEnd, Box<Ramp<M>>),
+    Ramp(RampEnd, Ramp<M>),
 }
 
 /// Runs the manoeuvre for `target` on `model`.
@@ -395,72 +396,90 @@ pub fn run<M: VehicleModel>(
             };
         }
 
-        // The current phase decides δ; a phase that ends hands the same sample on.
-        let delta = loop {
-            match &mut stage {
-                Stage::Settle => {
-                    if o.settled {
-                        stage = Stage::Gain(GainTest::new(Signals::of(&o), plant.c.n_mean));
-                        continue;
-                    }
-                    break 0.0;
-                }
-                Stage::Gain(g) => match g.sample(Signals::of(&o), s, &n) {
-                    GainStep::Steer(d) => break d,
-                    GainStep::Restart => {
-                        stage = Stage::Settle;
+        // The current phase decides δ; a phase that ends hands the same sample on. The ramp,
+        // where most samples fall, goes first.
+        let ramp_step = match &mut stage {
+            Stage::Ramp(r) => Some(r.sample(Signals::of(&o), s, &n)),
+            _ => None,
+        };
+        let delta = match ramp_step {
+            Some(Ok(d)) => d,
+            Some(Err(e)) => {
+                let Stage::Ramp(r) = std::mem::replace(&mut stage, Stage::Settle) else {
+                    unreachable!("the stage is the ramp")
+                };
+                break 'run End::Ramp(e, r);
+            }
+            None => loop {
+                match &mut stage {
+                    Stage::Settle => {
+                        if o.settled {
+                            stage = Stage::Gain(GainTest::new(Signals::of(&o), plant.c.n_mean));
+                            continue;
+                        }
                         break 0.0;
                     }
-                    GainStep::Fail(reason) => break 'run End::Plain(Status::Failed, reason),
-                    GainStep::Measured(k) => {
-                        kappa = Some(k);
-                        // The reference ramps at whatever rate its κ gives, even a negative one.
-                        let usable = match s.scoring {
-                            Scoring::LastStable => k > 0.0,
-                            Scoring::Reference => k != 0.0,
-                        };
-                        if !(k.is_finite() && usable) {
-                            break 'run End::Plain(Status::Failed, StopReason::KappaNotPositive);
+                    Stage::Gain(g) => match g.sample(Signals::of(&o), s, &n) {
+                        GainStep::Steer(d) => break d,
+                        GainStep::Restart => {
+                            stage = Stage::Settle;
+                            break 0.0;
                         }
-                        delta_rate = Some(s.target_ay_rate_mps3 / k);
-                        stage = if s.ramp_from_step {
-                            Stage::WaitRamp {
-                                delta: s.step_delta_rad,
+                        GainStep::Fail(reason) => break 'run End::Plain(Status::Failed, reason),
+                        GainStep::Measured(k) => {
+                            kappa = Some(k);
+                            // The reference ramps at whatever rate its κ gives, even a negative one.
+                            let usable = match s.scoring {
+                                Scoring::LastStable => k > 0.0,
+                                Scoring::Reference => k != 0.0,
+                            };
+                            if !(k.is_finite() && usable) {
+                                break 'run End::Plain(
+                                    Status::Failed,
+                                    StopReason::KappaNotPositive,
+                                );
                             }
-                        } else {
-                            Stage::Return { start: o.i }
-                        };
-                        continue;
+                            delta_rate = Some(s.target_ay_rate_mps3 / k);
+                            stage = if s.ramp_from_step {
+                                Stage::WaitRamp {
+                                    delta: s.step_delta_rad,
+                                }
+                            } else {
+                                Stage::Return { start: o.i }
+                            };
+                            continue;
+                        }
+                    },
+                    Stage::Return { start } => {
+                        if o.settled
+                            && o.i - *start > n.ret.saturating_sub(n.read)
+                            && o.ay_vf < s.step_return_ay_mps2
+                        {
+                            stage = Stage::WaitRamp { delta: 0.0 };
+                            continue;
+                        }
+                        break 0.0;
                     }
-                },
-                Stage::Return { start } => {
-                    if o.settled
-                        && o.i - *start > n.ret.saturating_sub(n.read)
-                        && o.ay_vf < s.step_return_ay_mps2
-                    {
-                        stage = Stage::WaitRamp { delta: 0.0 };
-                        continue;
+                    Stage::WaitRamp { delta } => {
+                        if o.settled && o.yaw_err_rate < s.ramp_start_yaw_err_rate {
+                            let rate = delta_rate.unwrap_or(0.0);
+                            stage = Stage::Ramp(Ramp::new(*delta, rate, o.i, &n));
+                            continue;
+                        }
+                        break *delta;
                     }
-                    break 0.0;
+                    Stage::Ramp(r) => match r.sample(Signals::of(&o), s, &n) {
+                        Ok(d) => break d,
+                        Err(e) => {
+                            let Stage::Ramp(r) = std::mem::replace(&mut stage, Stage::Settle)
+                            else {
+                                unreachable!("the stage is the ramp")
+                            };
+                            break 'run End::Ramp(e, r);
+                        }
+                    },
                 }
-                Stage::WaitRamp { delta } => {
-                    if o.settled && o.yaw_err_rate < s.ramp_start_yaw_err_rate {
-                        let rate = delta_rate.unwrap_or(0.0);
-                        stage = Stage::Ramp(Box::new(Ramp::new(*delta, rate, o.i, &n)));
-                        continue;
-                    }
-                    break *delta;
-                }
-                Stage::Ramp(r) => match r.sample(Signals::of(&o), s, &n) {
-                    Ok(d) => break d,
-                    Err(e) => {
-                        let Stage::Ramp(r) = std::mem::replace(&mut stage, Stage::Settle) else {
-                            unreachable!("the stage is the ramp")
-                        };
-                        break 'run End::Ramp(e, r);
-                    }
-                },
-            }
+            },
         };
         plant.actuate(&o, delta, stage.phase(), s, drive, rec.as_mut());
         sent = (if o.active { delta } else { 0.0 }, o.ay_vf);
