@@ -555,7 +555,6 @@ pub fn run<M: VehicleModel>(
                 });
                 detail.method = LimitMethod::StabilitySearch;
                 detail.bracket_rad = Some([found.bracket.0, found.bracket.1]);
-                detail.fold = None;
                 detail.holds = found.holds;
                 match (found.cancelled, found.best) {
                     (true, _) => (Status::Failed, StopReason::Cancelled, None, Some(detail)),

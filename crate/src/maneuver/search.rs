@@ -75,8 +75,6 @@ pub(super) struct Found {
     pub best: Option<(HoldTest, f64)>,
     /// (largest steady δ, smallest not-steady δ).
     pub bracket: (Option<f64>, Option<f64>),
-    /// The fold (δ_f, a_f cosβ) of the last fit, if one described the holds.
-    pub fold: Option<(f64, f64)>,
     /// The fold at the top of the final bracket, fitted to the three steady holds nearest
     /// below it ([`fold_fit`]).
     pub fold_fit: Option<FoldFit>,
@@ -254,7 +252,6 @@ pub(super) fn search<M: VehicleModel>(
         holds: Vec::new(),
         best: None,
         bracket: (None, None),
-        fold: None,
         fold_fit: None,
         cancelled: false,
     };
@@ -390,7 +387,6 @@ pub(super) fn search<M: VehicleModel>(
             }
             Some(lo) => {
                 let (proposal, fold) = propose(&steady, lo, hi, h.ay_rel_tol);
-                found.fold = fold;
                 match (proposal, fold) {
                     (_, Some((_, af))) if best_vf >= (1.0 - h.ay_rel_tol) * af => None,
                     (p, _) => p,
