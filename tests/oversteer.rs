@@ -28,6 +28,14 @@ const K: f64 = 1.0;
 const DRAG: f64 = 1.0; // m/s²
 
 impl SpinningPointMass {
+    fn new(a_crit: f64) -> Self {
+        Self {
+            a_crit,
+            state: Vector2::zeros(),
+            inputs: Inputs::default(),
+            out: Outputs::default(),
+        }
+    }
     fn lateral(&self, v: f64) -> f64 {
         v * v * libm::tan(self.inputs.steering_rad) / WHEELBASE
     }
@@ -80,12 +88,7 @@ impl VehicleModel for SpinningPointMass {
 #[test]
 fn the_limit_is_where_the_yaw_mode_starts_to_diverge() {
     for a_crit in [6.0, 11.0] {
-        let mut model = SpinningPointMass {
-            a_crit,
-            state: Vector2::zeros(),
-            inputs: Inputs::default(),
-            out: Outputs::default(),
-        };
+        let mut model = SpinningPointMass::new(a_crit);
         let target = Target {
             gz_mps2: 9.81,
             mu: 1.0,
@@ -123,12 +126,7 @@ fn the_limit_is_where_the_yaw_mode_starts_to_diverge() {
 #[test]
 fn the_reference_scores_an_unflagged_ramp_by_its_running_maximum() {
     let a_crit = 6.0;
-    let mut model = SpinningPointMass {
-        a_crit,
-        state: Vector2::zeros(),
-        inputs: Inputs::default(),
-        out: Outputs::default(),
-    };
+    let mut model = SpinningPointMass::new(a_crit);
     let target = Target {
         gz_mps2: 9.81,
         mu: 1.0,
