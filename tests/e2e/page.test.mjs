@@ -59,7 +59,7 @@ async function open(ctx, url, states = ['done', 'error']) {
 }
 
 async function waitState(page, states, timeout = 60_000) {
-  await page.waitForFunction((s) => s.includes(document.body.dataset.state), states, { timeout });
+  await page.waitForFunction((s) => s.includes(document.body?.dataset.state), states, { timeout });
   return page.evaluate(() => document.body.dataset.state);
 }
 
@@ -208,7 +208,7 @@ test('on a host without COOP/COEP headers the service worker makes the page isol
     const page = await b.ctx.newPage();
     await page.goto(`${plain}/index.html`);
     // coi-serviceworker registers, reloads once, and the page runs with threads.
-    await page.waitForFunction(() => self.crossOriginIsolated && document.body.dataset.state === 'done', null, { timeout: 60_000 });
+    await page.waitForFunction(() => self.crossOriginIsolated && document.body?.dataset.state === 'done', null, { timeout: 60_000 });
     assert.match(await page.textContent('#mode'), /^\d+ threads/);
     assert.equal(await download(page, 'download-csv'), cliCsv(['--model', 'validation']));
   } finally {
