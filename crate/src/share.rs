@@ -4,6 +4,12 @@
 //! model, the procedure and only the settings that differ from that model's defaults, plus the
 //! view. Opening it merges those values over the same defaults, so the setup is restored
 //! exactly (f64 values round-trip through JSON).
+//!
+//! A link that carries a car read from a file (model `ocd-file`) or a pinned comparison setup
+//! is `v2=`: the same JSON, raw-deflate compressed, then base64url. A car from a file is written
+//! as its differences from the built-in parameter set of the same tire and aero model
+//! (`"ocd": {"base": "ocd-mf52", "set": {…}}`), or whole when no built-in set has its
+//! combination; the pinned setup "A" of a comparison is under `"compare"`, written the same way.
 
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 use base64::Engine as _;
@@ -11,10 +17,16 @@ use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
 use crate::error::{Error, Result};
-use crate::setup::Setup;
+use crate::model::ocd::BUILTIN_NAMES;
+use crate::model::OcdParams;
+use crate::setup::{Setup, OCD_FILE};
 
-/// The share-link format version this build writes and reads.
-pub const VERSION: u32 = 1;
+/// The share-link format version this build writes for a link with a car file or a
+/// comparison (plain links stay version 1), and the newest it reads.
+pub const VERSION: u32 = 2;
+
+/// The most bytes a compressed link may inflate to (a bomb is refused, not expanded).
+const MAX_INFLATED: usize = 8 << 20;
 
 /// What the page shows: the selected g-g slice and overlays.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -30,6 +42,18 @@ pub struct View {
     pub mu_index: usize,
     /// Overlay every μ of the selected g̃ (and speed, or speeds).
     pub overlay_mu: bool,
+}
+
+/// Everything a link holds: the setup, the view and, for an A/B comparison, the pinned
+/// setup A (the link's `setup` is B).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Link {
+    /// The current setup (B of a comparison).
+    pub setup: Setup,
+    /// The selected slice and overlays.
+    pub view: View,
+    /// The pinned setup A of a comparison, if any.
+    pub compare: Option<Setup>,
 }
 
 fn share_error(message: impl Into<String>) -> Error {
@@ -59,8 +83,18 @@ fn diff(value: &Value, base: &Value) -> Option<Value> {
     }
 }
 
-/// The fragment (without `#`) for `setup` and `view`.
-pub fn encode(setup: &Setup, view: &View) -> Result<String> {
+/// The built-in parameter set with the same tire and aero model as `params`, if any.
+fn builtin_like(params: &OcdParams) -> Option<(&'static str, OcdParams)> {
+    BUILTIN_NAMES.iter().find_map(|&name| {
+        let b = OcdParams::builtin(name)?;
+        (b.tire_kind() == params.tire_kind() && b.aero_kind() == params.aero_kind())
+            .then_some((name, b))
+    })
+}
+
+/// One setup as the link writes it: the model, the procedure and what differs from that
+/// model's defaults; a car from a file as its differences from the like built-in set.
+fn payload(setup: &Setup) -> Result<Map<String, Value>> {
     let defaults = Setup::defaults(setup.model_entry()?, setup.maneuver.procedure);
     let full = serde_json::to_value(setup).expect("a setup serialises");
     let base = serde_json::to_value(&defaults).expect("a setup serialises");
@@ -73,25 +107,115 @@ pub fn encode(setup: &Setup, view: &View) -> Result<String> {
         .entry("maneuver")
         .or_insert_with(|| Value::Object(Map::new()));
     maneuver["procedure"] = serde_json::to_value(setup.maneuver.procedure).expect("serialises");
-    if *view != View::default() {
+    if setup.model == OCD_FILE {
+        let params = setup.ocd_params()?;
+        if let Some((name, builtin)) = builtin_like(&params) {
+            let base = builtin.to_json_map();
+            let changed: Map<String, Value> = params
+                .to_json_map()
+                .into_iter()
+                .filter(|(k, v)| base.get(k) != Some(v))
+                .collect();
+            out.insert(
+                "ocd".into(),
+                serde_json::json!({ "base": name, "set": changed }),
+            );
+        }
+    }
+    Ok(out)
+}
+
+/// Undoes [`payload`]'s compaction of a car file: `ocd.base` + the changed keys become the
+/// whole parameter set again. Errors name the key.
+fn expand_car(value: &mut Value) -> Result<()> {
+    let Some(ocd) = value.get_mut("ocd").and_then(Value::as_object_mut) else {
+        return Ok(());
+    };
+    let Some(base) = ocd.remove("base") else {
+        return Ok(());
+    };
+    let name = base.as_str().unwrap_or_default();
+    let builtin = BUILTIN_NAMES
+        .contains(&name)
+        .then(|| OcdParams::builtin(name))
+        .flatten()
+        .ok_or_else(|| {
+            share_error(format!(
+                "ocd.base: {base} is not a built-in parameter set (allowed: {})",
+                BUILTIN_NAMES.join(", ")
+            ))
+        })?;
+    let mut full = builtin.to_json_map();
+    let set = match ocd.remove("set") {
+        None => Map::new(),
+        Some(Value::Object(m)) => m,
+        Some(other) => {
+            return Err(share_error(format!(
+                "ocd.set: expected a table of OCD parameters, found {other}"
+            )))
+        }
+    };
+    for (k, v) in set {
+        if !full.contains_key(&k) {
+            return Err(share_error(format!(
+                "ocd.set: unknown key `{k}`: not a parameter of the {} double-track model",
+                builtin.model_name()
+            )));
+        }
+        full.insert(k, v);
+    }
+    ocd.insert("set".into(), Value::Object(full));
+    Ok(())
+}
+
+/// The fragment (without `#`) for `setup` and `view`.
+pub fn encode(setup: &Setup, view: &View) -> Result<String> {
+    encode_link(&Link {
+        setup: setup.clone(),
+        view: view.clone(),
+        compare: None,
+    })
+}
+
+/// The fragment (without `#`) of a whole [`Link`]: `v1=` for a plain setup, `v2=`
+/// (compressed) when it carries a car file or a comparison.
+pub fn encode_link(link: &Link) -> Result<String> {
+    let mut out = payload(&link.setup)?;
+    if link.view != View::default() {
         out.insert(
             "view".into(),
-            serde_json::to_value(view).expect("serialises"),
+            serde_json::to_value(&link.view).expect("serialises"),
         );
     }
+    if let Some(a) = &link.compare {
+        out.insert("compare".into(), Value::Object(payload(a)?));
+    }
+    let compact = link.compare.is_none() && link.setup.model != OCD_FILE;
     let json = serde_json::to_string(&Value::Object(out)).expect("serialises");
-    Ok(format!("v{VERSION}={}", URL_SAFE_NO_PAD.encode(json)))
+    Ok(if compact {
+        format!("v1={}", URL_SAFE_NO_PAD.encode(json))
+    } else {
+        let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 9);
+        format!("v2={}", URL_SAFE_NO_PAD.encode(packed))
+    })
 }
 
 /// Reads a fragment (with or without the leading `#`). Every error says what was wrong.
+/// A comparison's pinned setup is checked and dropped (see [`decode_link`]).
 pub fn decode(fragment: &str) -> Result<(Setup, View)> {
+    let link = decode_link(fragment)?;
+    Ok((link.setup, link.view))
+}
+
+/// Reads a fragment (with or without the leading `#`) with everything it holds.
+pub fn decode_link(fragment: &str) -> Result<Link> {
     let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
     let (version, payload) = fragment
         .split_once('=')
         .and_then(|(v, p)| Some((v.strip_prefix('v')?, p)))
         .ok_or_else(|| {
             share_error(format!(
-                "expected '#v{VERSION}=…', found '{}'",
+                "expected '#v1=…' or '#v{VERSION}=…', found '{}'",
                 truncate(fragment)
             ))
         })?;
@@ -106,29 +230,65 @@ pub fn decode(fragment: &str) -> Result<(Setup, View)> {
     if version == 0 {
         return Err(share_error("link version 0 does not exist"));
     }
-    let bytes = URL_SAFE_NO_PAD
+    let mut bytes = URL_SAFE_NO_PAD
         .decode(payload.trim_end_matches('='))
         .map_err(|e| {
             share_error(format!(
                 "the data after 'v{version}=' is not valid base64 ({e})"
             ))
         })?;
+    if version == 2 {
+        bytes = miniz_oxide::inflate::decompress_to_vec_with_limit(&bytes, MAX_INFLATED).map_err(
+            |e| {
+                share_error(format!(
+                    "the data after 'v2=' is not compressed as gggv compresses it ({})",
+                    match e.status {
+                        miniz_oxide::inflate::TINFLStatus::HasMoreOutput =>
+                            "it inflates to more than 8 MB",
+                        _ => "damaged or truncated",
+                    }
+                ))
+            },
+        )?;
+    }
     let text = String::from_utf8(bytes).map_err(|_| share_error("the data is not text"))?;
     let mut value: Value = serde_json::from_str(&text)
         .map_err(|e| share_error(format!("the data is not valid JSON ({e})")))?;
-    let view = match value.as_object_mut().and_then(|o| o.remove("view")) {
+    let (view, compare) = match value.as_object_mut() {
+        Some(o) => (o.remove("view"), o.remove("compare")),
+        None => (None, None),
+    };
+    let view = match view {
         Some(v) => serde_json::from_value(v).map_err(|e| share_error(format!("view: {e}")))?,
         None => View::default(),
     };
+    let setup = setup_of(value)?;
+    let compare = match compare {
+        Some(a) => Some(setup_of(a).map_err(|e| match e {
+            Error::Config { message, .. } => share_error(format!("compare: {message}")),
+            other => share_error(format!("compare: {other}")),
+        })?),
+        None => None,
+    };
+    Ok(Link {
+        setup,
+        view,
+        compare,
+    })
+}
+
+/// One setup of a link's payload, merged over its model's defaults and checked.
+fn setup_of(mut value: Value) -> Result<Setup> {
     let model = value
         .get("model")
         .and_then(Value::as_str)
         .unwrap_or("validation")
         .to_string();
     crate::registry::find(&model)?;
+    expand_car(&mut value)?;
     let setup = Setup::from_text(&value.to_string(), "the share link", None, None)?;
     setup.validate()?;
-    Ok((setup, view))
+    Ok(setup)
 }
 
 fn truncate(s: &str) -> String {
@@ -184,5 +344,77 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("validation.mass_kg"), "{e}");
+    }
+
+    /// A car from a file (MF52 with another mass): a short compressed link of its
+    /// differences from the MF52 set, which opens the whole car again.
+    #[test]
+    fn a_car_file_travels_as_its_differences_from_the_builtin_set() {
+        let mut car = OcdParams::builtin("ocd-mf52").unwrap();
+        car.set("vehicle_dynamics_double_track.mass_vehicle_kg", "850")
+            .unwrap();
+        let mut s = Setup::for_model(OCD_FILE, crate::maneuver::Procedure::Gggv).unwrap();
+        s.ocd.set = car.to_json_map().into_iter().collect();
+        s.grid.v = Range::new(30.0, 50.0, 2);
+        let link = encode(&s, &View::default()).unwrap();
+        assert!(link.starts_with("v2=") && link.len() < 300, "{link}");
+        let (back, _) = decode(&link).unwrap();
+        assert_eq!(back, s);
+        assert_eq!(back.ocd_params().unwrap(), car);
+        // Inside: the base and the one changed key.
+        let json =
+            miniz_oxide::inflate::decompress_to_vec(&URL_SAFE_NO_PAD.decode(&link[3..]).unwrap())
+                .unwrap();
+        let v: Value = serde_json::from_slice(&json).unwrap();
+        assert_eq!(v["ocd"]["base"], "ocd-mf52");
+        assert_eq!(v["ocd"]["set"].as_object().unwrap().len(), 1);
+    }
+
+    #[test]
+    fn a_comparison_link_carries_both_setups() {
+        let a = Setup::default();
+        let mut b = a.clone();
+        b.validation.mass_kg = 850.0;
+        let link = Link {
+            setup: b.clone(),
+            view: View::default(),
+            compare: Some(a.clone()),
+        };
+        let text = encode_link(&link).unwrap();
+        assert!(text.starts_with("v2="), "{text}");
+        assert_eq!(decode_link(&text).unwrap(), link);
+        // A bad pinned setup is named as such.
+        let json = r#"{"model":"validation","compare":{"validation":{"mass_kg":-1}}}"#;
+        let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 9);
+        let e = decode_link(&format!("v2={}", URL_SAFE_NO_PAD.encode(packed)))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("compare") && e.contains("mass_kg"), "{e}");
+    }
+
+    #[test]
+    fn damaged_compressed_links_and_bad_car_bases_say_what_is_wrong() {
+        let e = decode("v2=AAAA").unwrap_err().to_string();
+        assert!(e.contains("not compressed as gggv compresses it"), "{e}");
+        for (json, words) in [
+            (
+                r#"{"model":"ocd-file","ocd":{"base":"ocd-nope","set":{}}}"#,
+                "not a built-in parameter set",
+            ),
+            (
+                r#"{"model":"ocd-file","ocd":{"base":"ocd-mf52","set":{"x.y":1}}}"#,
+                "unknown key `x.y`",
+            ),
+            (
+                r#"{"model":"ocd-file","ocd":{"base":"ocd-mf52","set":{"vehicle_dynamics_double_track.mass_vehicle_kg":-3}}}"#,
+                "mass_vehicle_kg",
+            ),
+        ] {
+            let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 9);
+            let e = decode(&format!("v2={}", URL_SAFE_NO_PAD.encode(packed)))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(words), "{json}: {e}");
+        }
     }
 }

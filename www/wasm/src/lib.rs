@@ -6,7 +6,9 @@
 //! encodes share links and draws the charts (plotters needs the DOM for text, so charts are
 //! never drawn in a worker).
 
+mod carfile;
 mod charts;
+mod compare;
 mod records;
 
 use gggv::export;
@@ -21,7 +23,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use wasm_bindgen::prelude::*;
 
+pub use carfile::*;
 pub use charts::*;
+pub use compare::*;
 pub use records::{
     phase_names, record_layout, status_names, stop_reason_names, Field, RECORD_STRIDE,
 };
