@@ -44,12 +44,13 @@ function download(href, name) {
   a.remove();
 }
 
-/** Wires the PNG and SVG buttons of a chart card. `svg()` returns the SVG text. */
+/** Wires the PNG and SVG buttons of a chart card. `name()` gives the file name without its
+ *  extension, `svg()` the SVG text. */
 export function wireDownloads(card, canvas, name, svg) {
-  card.querySelector('.png')?.addEventListener('click', () => download(canvas.toDataURL('image/png'), `${name}.png`));
+  card.querySelector('.png')?.addEventListener('click', () => download(canvas.toDataURL('image/png'), `${name()}.png`));
   card.querySelector('.svg')?.addEventListener('click', () => {
     const url = URL.createObjectURL(new Blob([svg()], { type: 'image/svg+xml' }));
-    download(url, `${name}.svg`);
+    download(url, `${name()}.svg`);
     setTimeout(() => URL.revokeObjectURL(url), 10_000);
   });
 }

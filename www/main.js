@@ -2,11 +2,15 @@
 //
 // For tests: document.body.dataset.state is 'idle', 'running', 'done' or 'error' once the page
 // is ready; #run starts a sweep, #cancel stops it; #download-csv / #download-json hold the
-// files once it is done; location.hash is always the share link of the current setup.
+// files once it is done; location.hash is always the share link of the current setup (and of
+// the pinned setup A of a comparison). #model-file reads a car's OCD parameter file (errors in
+// #model-file-error); #compare-pin pins the result as A, #compare-clear unpins it.
+// document.body.dataset.firstDiagramMs is the time from navigation to the first chart drawn
+// with a finished run.
 
 import init, * as W from './pkg-st/gggv_web.js';
-import { Editor } from './editor.js';
-import { OcdEditor } from './ocd-editor.js';
+import { Editor, FIELDS } from './editor.js';
+import { OcdEditor, ocdWords } from './ocd-editor.js';
 import { HOLD_NOTE, PHASES, STOP_REASONS, nearest, toData, wireDownloads } from './charts.js';
 
 const $ = (id) => document.getElementById(id);
@@ -36,7 +40,14 @@ const app = {
   pitch: 0.35,
   worker: null,
   mode: null,
+  car: null, // a car from a file: {name, set}, the whole parameter set as loaded
+  pinned: null, // the pinned result A: {setup, records, grid, summary}
+  pendingB: null, // a comparison link's setup B, run once its A is pinned
 };
+
+const NO_RECORDS = new Float64Array(0);
+/** The most characters a share link may have before the page offers a file instead. */
+const MAX_LINK = 32 * 1024;
 
 // Chart mappings, for the end-to-end tests to click a data point.
 window.__gggvMappings = app.mappings;
@@ -141,6 +152,7 @@ function onWorkerMessage(e) {
     case 'cancelled':
       app.running = false;
       buttons();
+      compareState();
       message(`Sweep cancelled after ${m.done} of ${app.total} runs.`, 'info');
       setState('idle');
       break;
@@ -168,15 +180,24 @@ function onWorkerMessage(e) {
 const parseErrors = { main: new Map(), ocd: new Map() };
 const ocdEditor = new OcdEditor($('ocd-params'), {
   onChange: (set, errors) => {
-    parseErrors.ocd = errors;
-    edited({ ...editor.setup, ocd: { set } }, new Map([...parseErrors.main, ...errors]));
+    parseErrors.ocd = new Map(errors);
+    if (app.car) {
+      // A car from a file keeps its whole set: the edits are applied to it by the core.
+      const applied = JSON.parse(W.applyCarEdits(JSON.stringify(app.car.set), JSON.stringify(set)));
+      if (applied.ok) app.carSet = applied.set;
+      else parseErrors.ocd.set(applied.field ?? '', applied.message);
+    }
+    edited({ ...editor.setup, ocd: { set: ocdSet() } }, new Map([...parseErrors.main, ...parseErrors.ocd]));
   },
 });
+
+/** The setup's `ocd.set`: the edits of a built-in set, or the whole (edited) car from a file. */
+const ocdSet = () => (app.car ? app.carSet : ocdEditor.set ?? {});
 
 const editor = new Editor($('params'), {
   onChange: (setup, errors) => {
     parseErrors.main = errors;
-    edited({ ...setup, ocd: { set: ocdEditor.set ?? {} } }, new Map([...errors, ...parseErrors.ocd]));
+    edited({ ...setup, ocd: { set: ocdSet() } }, new Map([...errors, ...parseErrors.ocd]));
   },
   onProcedure: (procedure) => {
     const fresh = JSON.parse(W.defaultSetup(app.setup.model, procedure));
@@ -221,10 +242,24 @@ function stepWarning(setup, limit) {
   $('run-warning').textContent = w;
 }
 
+/** The share link: the setup, the view and a pinned A. One longer than 32 KB is not put in
+ *  the address; the page says so and offers the setup as a file instead. */
 function updateHash() {
   try {
-    const fragment = W.encodeShare(JSON.stringify(app.setup), JSON.stringify(app.view));
-    history.replaceState(null, '', `#${fragment}`);
+    const fragment = W.encodeShareLink(JSON.stringify(app.setup), JSON.stringify(app.view), app.pinned ? JSON.stringify(app.pinned.setup) : '');
+    const tooLong = fragment.length + 1 > MAX_LINK;
+    const note = $('link-too-long');
+    note.hidden = !tooLong;
+    $('copy-link').disabled = tooLong;
+    if (tooLong) {
+      const a = $('download-setup');
+      if (a.href.startsWith('blob:')) URL.revokeObjectURL(a.href);
+      a.href = URL.createObjectURL(new Blob([JSON.stringify({ setup: app.setup }, null, 1)], { type: 'application/json' }));
+      note.dataset.length = String(fragment.length + 1);
+      history.replaceState(null, '', location.pathname + location.search);
+    } else {
+      history.replaceState(null, '', `#${fragment}`);
+    }
   } catch (e) {
     message(`cannot make a share link: ${e.message}`);
   }
@@ -240,11 +275,22 @@ function loadModel(model, procedure = 'gggv') {
   return structuredClone(app.defaults);
 }
 
-function applySetup(setup) {
+/** The model whose parameters are a car read from a file (the registry's entry without a
+ *  built-in base set). */
+const isCarFile = (model) => MODELS.get(model)?.params === 'ocd' && MODELS.get(model)?.base == null;
+
+function applySetup(setup, carName) {
   app.defaults = JSON.parse(W.defaultSetup(setup.model, setup.maneuver.procedure));
-  if (![...$('model').options].some((o) => o.value === setup.model)) {
-    $('model').append(new Option(MODELS.get(setup.model)?.title ?? setup.model, setup.model));
+  const file = isCarFile(setup.model);
+  app.car = file ? { name: carName ?? app.car?.name ?? 'from the link', set: setup.ocd.set } : null;
+  app.carSet = file ? setup.ocd.set : null;
+  if (app.car) app.lastCar = app.car;
+  let option = [...$('model').options].find((o) => o.value === setup.model);
+  if (!option) {
+    option = new Option(MODELS.get(setup.model)?.title ?? setup.model, setup.model);
+    $('model').append(option);
   }
+  if (file) option.textContent = `${MODELS.get(setup.model).title}: ${app.car.name}`;
   $('model').value = setup.model;
   parseErrors.main = new Map();
   parseErrors.ocd = new Map();
@@ -253,11 +299,132 @@ function applySetup(setup) {
   $('ocd-params').hidden = !ocd;
   if (ocd) {
     const json = JSON.stringify(setup);
-    ocdEditor.render(JSON.parse(W.ocdParameters(json, true)), JSON.parse(W.ocdParameters(json, false)), setup.ocd?.set ?? {});
+    // A car from a file: its own values are the base the edits are shown against.
+    const values = JSON.parse(W.ocdParameters(json, true));
+    if (file) ocdEditor.render(values, values, {}, 'file');
+    else ocdEditor.render(values, JSON.parse(W.ocdParameters(json, false)), setup.ocd?.set ?? {});
   } else {
     ocdEditor.set = {};
   }
   edited(setup, new Map());
+}
+
+// ---------------------------------------------------------------- a car from a file
+
+/** Reads a car's OCD parameter file through the core's loader (`loadCarFile`, the one
+ *  `--model FILE.json` uses). A refused file changes nothing and runs nothing. */
+async function loadCarFile(file) {
+  const err = $('model-file-error');
+  let text;
+  try {
+    text = await file.text();
+  } catch (e) {
+    err.textContent = `cannot read ${file.name}: ${e.message ?? e}`;
+    return;
+  }
+  let setup;
+  try {
+    setup = JSON.parse(W.loadCarFile(text, file.name, JSON.stringify(app.setup ?? app.defaults)));
+  } catch (e) {
+    err.textContent = e.message;
+    $('model-file').closest('.field').classList.add('invalid');
+    return;
+  }
+  err.textContent = '';
+  $('model-file').closest('.field').classList.remove('invalid');
+  applySetup(setup, file.name);
+  if (app.valid && !app.running) run();
+}
+
+function wireCarFile() {
+  const input = $('model-file');
+  input.addEventListener('change', () => {
+    const f = input.files?.[0];
+    if (f) loadCarFile(f);
+    input.value = ''; // the same file again is a new choice
+  });
+  const dropping = (on) => document.body.classList.toggle('dropping', on);
+  document.addEventListener('dragover', (e) => {
+    if (![...(e.dataTransfer?.types ?? [])].includes('Files')) return;
+    e.preventDefault();
+    dropping(true);
+  });
+  document.addEventListener('dragleave', (e) => {
+    if (e.relatedTarget === null) dropping(false);
+  });
+  document.addEventListener('drop', (e) => {
+    const f = e.dataTransfer?.files?.[0];
+    dropping(false);
+    if (!f) return;
+    e.preventDefault();
+    loadCarFile(f);
+  });
+}
+
+// ---------------------------------------------------------------- A/B comparison
+
+/** Pins the finished result as A: its setup and its numbers stay in the page. */
+function pin() {
+  if (app.running || !app.grid || !app.recordsSetup) return;
+  app.pinned = {
+    setup: structuredClone(app.recordsSetup),
+    records: app.records.slice(),
+    grid: structuredClone(app.grid),
+    summary: $('summary').textContent,
+  };
+  updateHash();
+  compareState();
+  drawAll();
+}
+
+function unpin() {
+  app.pinned = null;
+  updateHash();
+  compareState();
+  drawAll();
+}
+
+/** A value as the differences list writes it. */
+function valueText(v) {
+  if (v === null || v === undefined) return '–';
+  if (typeof v === 'object' && 'min' in v && 'count' in v) return v.count === 1 ? `${v.min}` : `${v.min} : ${v.max} : ${v.count}`;
+  if (Array.isArray(v)) return `[${v.join(', ')}]`;
+  return String(v);
+}
+
+/** "mass m 782 → 850 kg": each setting and parameter that differs between A and B, in words. */
+function differenceWords(d) {
+  const [label, unit] = d.key === 'model' ? ['model', ''] : FIELDS[d.key] ?? ocdWords(d.key);
+  return `${label}: ${valueText(d.a)} → ${valueText(d.b)}${unit && unit !== '–' ? ` ${unit}` : ''}`;
+}
+
+function compareState() {
+  const p = app.pinned;
+  $('compare-pin').disabled = app.running || !app.grid || app.total === undefined || app.done < app.total;
+  $('compare-clear').disabled = !p;
+  $('card-diff').hidden = !p;
+  const list = $('compare-differences');
+  list.replaceChildren();
+  if (!p) {
+    $('compare-state').textContent = 'Pin a result as A, change anything and run: every chart then shows A dashed and the new result B solid.';
+    return;
+  }
+  const b = app.recordsSetup;
+  let diffs = [];
+  try {
+    diffs = JSON.parse(W.setupDifferences(JSON.stringify(p.setup), JSON.stringify(b)));
+  } catch (e) {
+    message(`cannot compare the setups: ${e.message}`);
+  }
+  $('compare-state').textContent = diffs.length
+    ? `A is pinned (${p.summary.split(' · ')[0]}). B differs from A in:`
+    : 'A is pinned. Change anything and run: B is drawn solid over A dashed.';
+  for (const d of diffs) {
+    const li = document.createElement('li');
+    li.textContent = differenceWords(d);
+    li.dataset.key = d.key;
+    list.append(li);
+  }
 }
 
 // ---------------------------------------------------------------- sweep
@@ -265,6 +432,7 @@ function applySetup(setup) {
 function run() {
   if (!app.valid || app.running) return;
   app.sweepId += 1;
+  document.body.dataset.sweeps = String(app.sweepId); // how many sweeps started (for tests)
   app.running = true;
   app.done = 0;
   app.started = performance.now();
@@ -279,6 +447,7 @@ function run() {
   setState('running');
   clearMessage('run', 'setup');
   buttons();
+  compareState();
   progress();
   app.worker.postMessage({ type: 'sweep', id: app.sweepId, setup: JSON.stringify(app.setup) });
 }
@@ -303,6 +472,18 @@ function finish(m) {
   $('summary').dataset.computeMs = m.computeMs;
   buttons();
   progress();
+  if (app.pendingB) {
+    // A comparison link: A has run; pin it, then run B.
+    pin();
+    const b = app.pendingB;
+    app.pendingB = null;
+    applySetup(b.setup, b.carName);
+    if (app.valid) {
+      run();
+      return;
+    }
+  }
+  compareState();
   drawAll();
   setState('done');
 }
@@ -383,14 +564,27 @@ function drawAll() {
   if (!app.grid) return;
   try {
     // Each canvas keeps the options it was drawn with (for the end-to-end tests).
+    const pinned = app.pinned?.records ?? NO_RECORDS;
     const draw = (fn, id, options) => {
       const json = JSON.stringify(options);
       $(id).dataset.options = json;
-      return fn($(id), app.records, json);
+      return JSON.parse(fn($(id), app.records, pinned, json));
     };
-    app.mappings.gg = JSON.parse(draw(W.drawGg, 'chart-gg', ggOptions()));
-    app.mappings.kappa = JSON.parse(draw(W.drawKappa, 'chart-kappa', kappaOptions()));
-    draw(W.drawSurface, 'chart-3d', surfaceOptions());
+    app.mappings.gg = draw(W.drawGg, 'chart-gg', ggOptions());
+    app.mappings.kappa = draw(W.drawKappa, 'chart-kappa', kappaOptions());
+    app.mappings.surface = draw(W.drawSurface, 'chart-3d', surfaceOptions());
+    if (app.pinned) {
+      const d = draw(W.drawDiff, 'chart-diff', diffOptions());
+      app.mappings.diff = d;
+      $('chart-diff').dataset.differences = JSON.stringify(d.differences);
+      $('diff-info').textContent = d.differences.length
+        ? `${d.differences.length} a_x points feasible in both; Δa_y,max from ${Math.min(...d.differences.map((p) => p[2])).toFixed(4)} to ${Math.max(...d.differences.map((p) => p[2])).toFixed(4)} m/s²` +
+          (d.only_b || d.only_a ? ` · feasible in B only: ${d.only_b}, in A only: ${d.only_a}` : '')
+        : 'A and B have no feasible (g̃, μ, v, a_x) point in common yet.';
+    }
+    if (!document.body.dataset.firstDiagramMs && app.records.some((x, i) => i % STRIDE === F.status && Number.isFinite(x))) {
+      document.body.dataset.firstDiagramMs = performance.now().toFixed(0);
+    }
   } catch (e) {
     message(`cannot draw: ${e.message}`);
   }
@@ -398,6 +592,24 @@ function drawAll() {
 
 const kappaOptions = () => ({ gz: ggOptions().gz, mu: chartMu(), highlight: app.highlight });
 const surfaceOptions = () => ({ gz: ggOptions().gz, mu: chartMu(), yaw: app.yaw, pitch: app.pitch });
+const diffOptions = () => ({ gz: ggOptions().gz, mu: chartMu(), speeds: app.grid.v });
+
+/** A download's file name: the chart's title, the model (or car file) and the setup (its
+ *  grid, and a hash of its share link, which names it exactly). */
+function fileName(title) {
+  const s = app.recordsSetup ?? app.setup;
+  const model = app.car ? `car ${app.car.name.replace(/\.json$/i, '')}` : s.model;
+  const r = (x) => (x.count === 1 ? `${x.min}` : `${x.min}…${x.max}×${x.count}`);
+  const grid = `v ${r(s.grid.v)}, ax ${r(s.grid.ax)}, gz ${r(s.grid.gz)}` + (s.grid.mu.count > 1 || s.grid.mu.min !== 1 ? `, mu ${r(s.grid.mu)}` : '');
+  let h = 0x811c9dc5;
+  for (const c of location.hash) h = Math.imul(h ^ c.charCodeAt(0), 0x01000193) >>> 0;
+  const ab = app.pinned ? ' (A-B)' : '';
+  return `${title}${ab} - ${model} - ${grid} - setup ${h.toString(16).padStart(8, '0')}`
+    .replace(/m\/s/g, 'm-s')
+    .replace(/[\\/:*?"<>|#]+/g, '-')
+    .replace(/\s+/g, ' ')
+    .trim();
+}
 
 const rec = (i, k) => app.records[i * STRIDE + k];
 
@@ -489,11 +701,13 @@ function wireCharts() {
     });
   }
 
-  const svgOf = (fn, extra) => () => fn(app.records, JSON.stringify(extra()), 900, 680);
-  wireDownloads($('card-gg'), gg, 'gggv-slice', svgOf(W.svgGg, ggOptions));
-  wireDownloads($('card-kappa'), kc, 'gggv-kappa', svgOf(W.svgKappa, kappaOptions));
-  wireDownloads($('card-3d'), c3, 'gggv-3d', svgOf(W.svgSurface, surfaceOptions));
-  wireDownloads($('card-run'), $('chart-run'), 'gggv-run', () => W.svgTimeSeries(app.single.flat, app.single.phase, 900, 900));
+  const svgOf = (fn, extra) => () => fn(app.records, app.pinned?.records ?? NO_RECORDS, JSON.stringify(extra()), 900, 680);
+  const named = (key) => () => fileName(app.mappings[key]?.title ?? key);
+  wireDownloads($('card-gg'), gg, named('gg'), svgOf(W.svgGg, ggOptions));
+  wireDownloads($('card-kappa'), kc, named('kappa'), svgOf(W.svgKappa, kappaOptions));
+  wireDownloads($('card-3d'), c3, named('surface'), svgOf(W.svgSurface, surfaceOptions));
+  wireDownloads($('card-diff'), $('chart-diff'), named('diff'), svgOf(W.svgDiff, diffOptions));
+  wireDownloads($('card-run'), $('chart-run'), () => fileName($('run-title').textContent), () => W.svgTimeSeries(app.single.flat, app.single.phase, 900, 900));
 }
 
 // ---------------------------------------------------------------- planner exports
@@ -608,10 +822,18 @@ async function main() {
   PHASE_NAMES = W.phaseNames();
   MODELS = new Map(JSON.parse(W.models()).map((m) => [m.name, m]));
   for (const m of MODELS.values()) if (m.listed) $('model').append(new Option(m.title, m.name));
-  $('model').addEventListener('change', () => applySetup(loadModel($('model').value)));
+  $('model').addEventListener('change', () => {
+    const m = $('model').value;
+    // Back to the car from a file: the car as it was loaded.
+    if (isCarFile(m) && app.lastCar) applySetup({ ...loadModel(m), ocd: { set: app.lastCar.set } }, app.lastCar.name);
+    else applySetup(loadModel(m));
+  });
   $('run').addEventListener('click', run);
   $('cancel').addEventListener('click', cancel);
-  $('reset').addEventListener('click', () => applySetup(loadModel(app.setup?.model ?? 'validation')));
+  $('reset').addEventListener('click', () => {
+    if (app.car) applySetup({ ...loadModel(app.setup.model), ocd: { set: app.car.set } }, app.car.name);
+    else applySetup(loadModel(app.setup?.model ?? 'validation'));
+  });
   $('copy-link').addEventListener('click', async () => {
     try {
       await navigator.clipboard.writeText(location.href);
@@ -621,6 +843,10 @@ async function main() {
     }
   });
   wireCharts();
+  wireCarFile();
+  $('compare-pin').addEventListener('click', pin);
+  $('compare-clear').addEventListener('click', unpin);
+  compareState();
   for (const b of document.querySelectorAll('#exports button[data-format]')) {
     b.addEventListener('click', () => app.worker.postMessage({ type: 'export', id: app.sweepId, format: b.dataset.format }));
   }
@@ -628,9 +854,14 @@ async function main() {
   let setup = loadModel('validation');
   if (location.hash.length > 1) {
     try {
-      const shared = JSON.parse(W.decodeShare(location.hash));
+      const shared = JSON.parse(W.decodeShareLink(location.hash));
       setup = shared.setup;
       app.view = shared.view;
+      if (shared.compare) {
+        // A comparison: run A first, pin it, then B (see finish()).
+        app.pendingB = { setup: shared.setup };
+        setup = shared.compare;
+      }
     } catch (e) {
       message(`This link could not be opened: ${e.message}. Showing the defaults instead.`, 'error', 'link');
     }

@@ -31,7 +31,15 @@ function unit(key) {
 
 /** A readable label: the key without its common prefix. */
 function label(key) {
-  return key.replace('vehicle_dynamics_double_track.', '').replace(TIRE, 'tire: ').replace(/_/g, ' ');
+  return key.replace('vehicle_dynamics_double_track.', '').replace(/\.tire_model\.[a-z_]+\./, '.tire_model.').replace('z.tire_model.', 'tire: ').replace(/_/g, ' ');
+}
+
+/** [label, unit] of an OCD key, for the comparison's list of differences (a wheel's tire
+ *  key names its wheel). */
+export function ocdWords(key) {
+  const wheel = /\.tire_model\.([a-z_]+)\./.exec(key)?.[1];
+  const text = label(key).replace(/ (kgpm2|kgm2|kgpm3|kg|Nspm|Npm|radps|rad|mps|m2|m|s)(?=$|\.)/, '');
+  return [wheel ? `${text} (${wheel.replace('_', ' ')})` : text, unit(key)];
 }
 
 function el(tag, attrs = {}, ...children) {
@@ -55,10 +63,12 @@ export class OcdEditor {
     this.parseErrors = new Map();
   }
 
-  /** `values`: the resolved parameters; `base`: the defaults; `set`: the overrides. */
-  render(values, base, set) {
+  /** `values`: the resolved parameters; `base`: the defaults (or a car file's own values,
+   *  `baseName` 'file'); `set`: the overrides. */
+  render(values, base, set, baseName = 'default') {
     this.values = values;
     this.base = base;
+    this.baseName = baseName;
     this.set = structuredClone(set);
     this.parseErrors.clear();
     this.container.replaceChildren();
@@ -167,13 +177,13 @@ export class OcdEditor {
       const key = row.dataset.key;
       const changed = storeKey(key) in this.set;
       row.classList.toggle('changed', changed);
-      row.querySelector('.default').textContent = changed ? `default: ${this.base[key]}` : '';
+      row.querySelector('.default').textContent = changed ? `${this.baseName}: ${this.base[key]}` : '';
     }
     for (const box of this.container.querySelectorAll('.table-editor')) {
       const [xKey, yKey] = box.dataset.fields.split(' ');
       const changed = xKey in this.set || yKey in this.set;
       box.classList.toggle('changed', changed);
-      box.querySelector('.default').textContent = changed ? `default: ${JSON.stringify(this.base[xKey])} → ${JSON.stringify(this.base[yKey])}` : '';
+      box.querySelector('.default').textContent = changed ? `${this.baseName}: ${JSON.stringify(this.base[xKey])} → ${JSON.stringify(this.base[yKey])}` : '';
     }
   }
 

@@ -519,3 +519,209 @@ test('adaptive a_x refinement in the page is the CLI\'s, with threads and withou
     }
   }
 });
+
+// ---------------------------------------------------------------- issue 12: the page for engineers
+
+const MF52_FILE = path.join(root, 'crate/data/ocd/OCD_Vehicle_WHEEL_TORQUE__PT1__DOUBLE_TRACK__MF52__DEFAULT.json');
+const MASS = 'vehicle_dynamics_double_track.mass_vehicle_kg';
+const SMALL_GRID = [['grid.v.min', '30'], ['grid.v.max', '50'], ['grid.v.count', '2'], ['grid.gz.min', '9.81'], ['grid.gz.max', '9.81'], ['grid.gz.count', '1'], ['grid.ax.min', '-9'], ['grid.ax.max', '7'], ['grid.ax.count', '3']];
+
+/** An MF52 parameter file with another vehicle mass, written to a fresh folder. */
+function carFile(mass) {
+  const params = JSON.parse(fs.readFileSync(MF52_FILE, 'utf8'));
+  params[MASS] = mass;
+  const file = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'gggv-car-')), `mf52-${mass}kg.json`);
+  fs.writeFileSync(file, JSON.stringify(params, null, 2));
+  return file;
+}
+
+function writeTemp(name, text) {
+  const file = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'gggv-file-')), name);
+  fs.writeFileSync(file, text);
+  return file;
+}
+
+/** gggv.csv rows by (v, a_x): a_y,max (NaN where empty). */
+function ayByPoint(csv) {
+  const [head, ...rows] = csv.trim().split('\n');
+  const cols = head.split(',');
+  const at = (name) => cols.indexOf(name);
+  const out = new Map();
+  for (const r of rows) {
+    const c = r.split(',');
+    out.set(`${Number(c[at('v_mps')])},${Number(c[at('ax_mps2')])}`, { ay: c[at('ay_max_mps2')] === '' ? NaN : Number(c[at('ay_max_mps2')]), status: c[at('status')] });
+  }
+  return out;
+}
+
+async function fillAll(page, fields) {
+  for (const [id, v] of fields) await page.fill(`[id="f-${id}"]`, v);
+}
+
+test('an own car file runs as `--model FILE.json`, its gggv.json alone reproduces it, and its link opens it in a fresh browser', async () => {
+  const file = carFile(850);
+  const b = await browser();
+  let hash;
+  let csv;
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    await fillAll(page, SMALL_GRID);
+    const sweeps = await page.evaluate(() => Number(document.body.dataset.sweeps));
+    await page.setInputFiles('#model-file', file);
+    await page.waitForFunction((n) => Number(document.body.dataset.sweeps) > n, sweeps);
+    await waitState(page, ['done']);
+    assert.equal(await page.textContent('#model-file-error'), '');
+    // The editor shows the car's parameters.
+    assert.equal(await page.inputValue(`[id="f-${MASS}"]`), '850');
+    assert.match(await page.textContent('#model option:checked'), /parameters from a file: mf52-850kg\.json/);
+    csv = await download(page, 'download-csv');
+    const json = await download(page, 'download-json');
+    const config = writeTemp('gggv.json', json);
+    assert.equal(csv, cliCsv(['--model', file, '--config', config]));
+    assert.equal(csv, cliCsv(['--config', config]), 'the page\'s gggv.json carries the whole car');
+    // The link holds the car as its one difference from the built-in MF52 set: short.
+    hash = await page.evaluate(() => location.hash);
+    assert.match(hash, /^#v2=/);
+    assert.ok(hash.length < 400, `${hash.length} characters`);
+    // A chart's download is named by its title, the model and the setup.
+    const [png] = await Promise.all([page.waitForEvent('download'), page.click('#card-gg .png')]);
+    const name = png.suggestedFilename();
+    assert.match(name, /^g-g slice.* - car mf52-850kg - v 30…50×2, ax -9…7×3, gz 9\.81 - setup [0-9a-f]{8}\.png$/, name);
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+  const fresh = await browser();
+  try {
+    const page = await open(fresh.ctx, `${isolated}/index.html${hash}`);
+    assert.equal(await page.evaluate(() => document.body.dataset.state), 'done');
+    assert.equal(await page.inputValue(`[id="f-${MASS}"]`), '850');
+    assert.equal(await download(page, 'download-csv'), csv);
+    assert.deepEqual(fresh.errors, []);
+  } finally {
+    await fresh.close();
+  }
+});
+
+test('a malformed car file and a SINGLE_TRACK file are refused at the control, and nothing changes or runs', async () => {
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    const before = await page.evaluate(() => ({ hash: location.hash, sweeps: document.body.dataset.sweeps, model: document.getElementById('model').value }));
+    const cases = [
+      [writeTemp('broken.json', '{"vehicle_dynamics_double_track.mass_vehicle_kg": 800,'), /broken\.json.*not a JSON object of OCD parameters/],
+      [writeTemp('single.json', JSON.stringify({ 'vehicle_dynamics_single_track.mass_vehicle_kg': 800, 'vehicle_dynamics_single_track.wheelbase_m': 2.9 })), /SINGLE_TRACK models are not supported; use a DOUBLE_TRACK file/],
+      [writeTemp('typo.json', fs.readFileSync(MF52_FILE, 'utf8').replace(`"${MASS}"`, '"vehicle_dynamics_double_track.mass_vehicel_kg"')), /mass_vehic/],
+    ];
+    for (const [file, words] of cases) {
+      await page.setInputFiles('#model-file', file);
+      await page.waitForFunction(() => document.getElementById('model-file-error').textContent !== '');
+      assert.match(await page.textContent('#model-file-error'), words);
+      await page.waitForTimeout(300);
+      const now = await page.evaluate(() => ({ hash: location.hash, sweeps: document.body.dataset.sweeps, model: document.getElementById('model').value }));
+      assert.deepEqual(now, before, file);
+      assert.equal(await page.evaluate(() => document.body.dataset.state), 'done');
+      await page.evaluate(() => (document.getElementById('model-file-error').textContent = ''));
+    }
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
+test('A/B: pin, change the mass, run: both envelopes, the difference view (the two CLI runs\' numbers) and the link reproduce the comparison', async () => {
+  const grid = ['--v', '30:50:2', '--gz', '9.81', '--ax', '-9:7:3'];
+  const cliA = ayByPoint(cliCsv(['--model', 'ocd-mf52', ...grid]));
+  const cliB = ayByPoint(cliCsv(['--model', 'ocd-mf52', ...grid, '--set', `${MASS}=850`]));
+  const b = await browser();
+  let hash;
+  let shown;
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    await page.selectOption('#model', 'ocd-mf52');
+    await fillAll(page, SMALL_GRID);
+    await page.click('#run');
+    await waitState(page, ['running']);
+    await waitState(page, ['done']);
+    const massA = await page.inputValue(`[id="f-${MASS}"]`);
+    await page.click('#compare-pin');
+    assert.equal(await page.isEnabled('#compare-clear'), true);
+    await page.fill(`[id="f-${MASS}"]`, '850');
+    await page.click('#run');
+    await waitState(page, ['running']);
+    await waitState(page, ['done']);
+    assert.equal(await page.isVisible('#card-diff'), true);
+    const words = await page.$$eval('#compare-differences li', (ls) => ls.map((l) => l.textContent));
+    assert.deepEqual(words, [`mass vehicle: ${massA} → 850 kg`]);
+    // The differences drawn are the two CLI runs' differences, at every point feasible in both.
+    shown = JSON.parse(await page.getAttribute('#chart-diff', 'data-differences'));
+    const expected = [];
+    for (const [k, a] of cliA) {
+      const bb = cliB.get(k);
+      if (Number.isFinite(a.ay) && Number.isFinite(bb.ay)) expected.push([...k.split(',').map(Number), bb.ay - a.ay]);
+    }
+    expected.sort((p, q) => p[0] - q[0] || p[1] - q[1]);
+    assert.ok(expected.length >= 4, `${expected.length} points`);
+    assert.equal(shown.length, expected.length);
+    shown.forEach((p, i) => {
+      assert.deepEqual(p.slice(0, 2), expected[i].slice(0, 2));
+      assert.ok(Math.abs(p[2] - expected[i][2]) < 1e-9, `${p} vs ${expected[i]}`);
+    });
+    // A and B both drawn: the g-g slice's dashed A shows in its options and title.
+    assert.match(await page.evaluate(() => window.__gggvMappings.gg.title), /A dashed, B solid/);
+    await page.check('#overlay');
+    await page.waitForTimeout(300);
+    fs.mkdirSync(path.join(root, 'docs'), { recursive: true });
+    await page.locator('#views').screenshot({ path: path.join(shots, 'compare.png') });
+    await page.locator('#card-gg').screenshot({ path: path.join(shots, 'compare-gg.png') });
+    await page.locator('#card-diff').screenshot({ path: path.join(shots, 'compare-diff.png') });
+    hash = await page.evaluate(() => location.hash);
+    assert.match(hash, /^#v2=/);
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+  // The link alone reproduces the comparison in a fresh browser: A runs, is pinned, B runs.
+  const fresh = await browser();
+  try {
+    const page = await open(fresh.ctx, `${isolated}/index.html${hash}`);
+    await page.waitForFunction(() => document.body.dataset.state === 'done' && Number(document.body.dataset.sweeps) === 2, null, { timeout: 120_000 });
+    assert.equal(await page.isEnabled('#compare-clear'), true);
+    assert.deepEqual(JSON.parse(await page.getAttribute('#chart-diff', 'data-differences')), shown);
+    await page.click('#compare-clear');
+    assert.equal(await page.isVisible('#card-diff'), false);
+    assert.doesNotMatch(await page.evaluate(() => window.__gggvMappings.gg.title), /A dashed/);
+    assert.deepEqual(fresh.errors, []);
+  } finally {
+    await fresh.close();
+  }
+});
+
+test('charts that read true: the g-g slice at one scale (a circle is a circle), the 3-D axes named once; first diagram time on a cold load', async () => {
+  const b = await browser();
+  try {
+    // A cold load of the default share link (a fresh profile: nothing cached).
+    const page = await b.ctx.newPage();
+    await page.goto(`${isolated}/index.html#v1=eyJtb2RlbCI6InZhbGlkYXRpb24iLCJtYW5ldXZlciI6eyJwcm9jZWR1cmUiOiJnZ2d2In19`);
+    await waitState(page, ['done']);
+    const first = Number(await page.evaluate(() => document.body.dataset.firstDiagramMs));
+    assert.ok(first > 0);
+    console.log(`# first diagram after a cold load of the default share link: ${first} ms`);
+    fs.writeFileSync(path.join(shots, 'first-diagram-ms.txt'), `${first}\n`);
+    const m = await page.evaluate(() => window.__gggvMappings.gg);
+    const sx = (m.right - m.left) / (m.x[1] - m.x[0]);
+    const sy = (m.bottom - m.top) / (m.y[1] - m.y[0]);
+    assert.ok(Math.abs(sx / sy - 1) < 0.01, `${sx} vs ${sy} px per m/s²`);
+    await page.locator('#card-gg').screenshot({ path: path.join(shots, 'gg-equal-scale.png') });
+    await page.locator('#card-3d').screenshot({ path: path.join(shots, '3d-view.png') });
+    // The 3-D view's SVG names each axis once and its ticks carry numbers only.
+    const [svg] = await Promise.all([page.waitForEvent('download'), page.click('#card-3d .svg')]);
+    const text = fs.readFileSync(await svg.path(), 'utf8');
+    for (const axis of ['a_y [m/s²]', 'a_x [m/s²]', 'v [m/s]']) assert.equal(text.split(axis).length - 1, 1, axis);
+    assert.doesNotMatch(text, />a_y -?\d/);
+    assert.match(svg.suggestedFilename(), /^g-g-g-v envelope at g̃ = 10 m-s² - validation - .* - setup [0-9a-f]{8}\.svg$/);
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});

@@ -1,5 +1,6 @@
 //! The g-g slice: a_x over a_y for one (v, g̃, μ), mirrored to both sides, points by status;
-//! several speeds or friction scales overlaid in colours.
+//! several speeds or friction scales overlaid in colours; a pinned result A dashed in the
+//! same colours. Both axes in m/s² at one scale, so a circle is drawn as a circle.
 
 use gggv::maneuver::Status;
 use gggv::num::max_of;
@@ -7,26 +8,32 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    draw_error, draw_legend, extent, padded, same, series_color, DrawResult, GgOptions, Mapping,
-    RunPoint,
+    compare_legend, draw_error, draw_legend, envelope, equal_scale, extent, padded, same,
+    series_color, DrawResult, GgOptions, Mapping, RunPoint,
 };
+
+/// Margin, and the label areas below and left of the plot [px].
+const MARGIN: u32 = 12;
+const X_LABELS: u32 = 40;
+const Y_LABELS: u32 = 52;
 
 pub(crate) fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     runs: &[RunPoint],
+    pinned: &[RunPoint],
     o: &GgOptions,
 ) -> DrawResult<Mapping> {
     root.fill(&WHITE).map_err(draw_error)?;
-    let slice: Vec<&RunPoint> = runs
-        .iter()
-        .filter(|r| same(r.gz, o.gz) && o.mus.iter().any(|&mu| same(r.mu, mu)))
-        .collect();
+    let in_slice = |r: &&RunPoint| same(r.gz, o.gz) && o.mus.iter().any(|&mu| same(r.mu, mu));
+    let slice: Vec<&RunPoint> = runs.iter().filter(in_slice).collect();
+    let slice_a: Vec<&RunPoint> = pinned.iter().filter(in_slice).collect();
+    let both = || slice.iter().chain(slice_a.iter());
     let mu_max = max_of(f64::NEG_INFINITY, o.mus.iter().copied());
     let ay_max = max_of(
         o.circle.map_or(1.0, |c| c[0] * mu_max),
-        slice.iter().filter(|r| r.feasible()).map(|r| r.ay),
+        both().filter(|r| r.feasible()).map(|r| r.ay),
     );
-    let (ax_lo, ax_hi) = extent(slice.iter().map(|r| r.ax));
+    let (ax_lo, ax_hi) = extent(both().map(|r| r.ax));
     let (x0, x1) = padded(-ay_max, ay_max);
     let (y0, y1) = padded(ax_lo, ax_hi);
 
@@ -40,11 +47,42 @@ pub(crate) fn draw<DB: DrawingBackend>(
         [v] => format!("g-g slices at v = {v} m/s, g̃ = {} m/s²", o.gz),
         _ => format!("g-g slices at g̃ = {} m/s²{mu_part}", o.gz),
     };
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 17))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(52)
+    let title = if pinned.is_empty() {
+        title
+    } else {
+        format!("{title}: A dashed, B solid")
+    };
+    let area = root
+        .titled(&title, ("sans-serif", 17))
+        .map_err(draw_error)?;
+    // One scale on both axes: the plot's pixels per m/s² the same across and up.
+    let (w, h) = area.dim_in_pixel();
+    let plot = (
+        w.saturating_sub(2 * MARGIN + Y_LABELS).max(1),
+        h.saturating_sub(2 * MARGIN + X_LABELS).max(1),
+    );
+    // Room for the legend above the envelope (upper right), so it never hides a point: one
+    // row per series and marker kind, about 17 px each.
+    let rows = o.mus.len() * o.speeds.len()
+        + 3
+        + usize::from(o.circle.is_some())
+        + usize::from(slice.iter().any(|r| r.status == Status::Failed))
+        + if pinned.is_empty() { 0 } else { 2 };
+    let legend_px = 17.0 * rows as f64 + 16.0;
+    let ((mut x0, mut x1), (mut y0, mut y1)) = equal_scale((x0, x1), (y0, y1), plot);
+    for _ in 0..3 {
+        let per_px = (y1 - y0) / f64::from(plot.1);
+        let free_px = (y1 - ax_hi.max(y0)) / per_px;
+        if free_px >= legend_px || !free_px.is_finite() {
+            break;
+        }
+        let grown = y1 + (legend_px - free_px) * per_px;
+        ((x0, x1), (y0, y1)) = equal_scale((x0, x1), (y0, grown), plot);
+    }
+    let mut chart = ChartBuilder::on(&area)
+        .margin(MARGIN)
+        .x_label_area_size(X_LABELS)
+        .y_label_area_size(Y_LABELS)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(draw_error)?;
     chart
@@ -98,17 +136,24 @@ pub(crate) fn draw<DB: DrawingBackend>(
             format!("v = {v} m/s")
         };
         let at_v = || slice.iter().filter(move |r| same(r.v, v) && same(r.mu, mu));
-        let mut feasible: Vec<&&RunPoint> = at_v().filter(|r| r.feasible()).collect();
-        feasible.sort_by(|a, b| a.ax.total_cmp(&b.ax));
-        if feasible.len() >= 2 {
-            // The envelope: right side upwards, left side back down, closed at a_y = 0.
-            let first = feasible[0].ax;
-            let last = feasible[feasible.len() - 1].ax;
-            let mut path = vec![(0.0, first)];
-            path.extend(feasible.iter().map(|r| (r.ay, r.ax)));
-            path.push((0.0, last));
-            path.extend(feasible.iter().rev().map(|r| (-r.ay, r.ax)));
-            path.push((0.0, first));
+        let pinned_path = envelope(
+            slice_a
+                .iter()
+                .filter(|r| same(r.v, v) && same(r.mu, mu))
+                .copied(),
+        );
+        if pinned_path.len() > 2 {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    pinned_path,
+                    7,
+                    5,
+                    color.stroke_width(2),
+                ))
+                .map_err(draw_error)?;
+        }
+        let path = envelope(at_v().copied());
+        if path.len() > 2 {
             chart
                 .draw_series(LineSeries::new(path, color.stroke_width(2)))
                 .map_err(draw_error)?
@@ -165,6 +210,9 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .map_err(draw_error)?
         .label("infeasible a_x (at a_y = 0)")
         .legend(move |(x, y)| Cross::new((x + 9, y), 4, red.stroke_width(2)));
+    if !pinned.is_empty() {
+        compare_legend(&mut chart)?;
+    }
     if slice.iter().any(|r| r.status == Status::Failed) {
         chart
             .draw_series(std::iter::empty::<Cross<(f64, f64), i32>>())
@@ -172,8 +220,8 @@ pub(crate) fn draw<DB: DrawingBackend>(
             .label("failed run (at a_y = 0)")
             .legend(|(x, y)| Cross::new((x + 9, y), 4, RGBColor(120, 120, 120).stroke_width(1)));
     }
-    draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     root.present().map_err(draw_error)?;
 
-    Ok(Mapping::of(&chart, [x0, x1], [y0, y1]))
+    Ok(Mapping::of(&chart, [x0, x1], [y0, y1]).titled(title))
 }

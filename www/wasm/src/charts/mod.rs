@@ -2,6 +2,7 @@
 //! canvas and, for downloads, into an SVG string. Each returns the mapping between its plot
 //! area and data coordinates, so the page can turn a mouse position into a data point.
 
+mod diff;
 mod gg;
 mod kappa;
 mod surface;
@@ -70,7 +71,8 @@ pub(crate) fn parse_records(records: &[f64]) -> Vec<RunPoint> {
         .collect()
 }
 
-/// Plot area in canvas pixels and the data range it shows.
+/// Plot area in canvas pixels and the data range it shows, and the chart's title (for the
+/// file names of its downloads).
 #[derive(Clone, Debug, Default, Serialize)]
 pub(crate) struct Mapping {
     pub left: i32,
@@ -79,6 +81,7 @@ pub(crate) struct Mapping {
     pub bottom: i32,
     pub x: [f64; 2],
     pub y: [f64; 2],
+    pub title: String,
 }
 
 impl Mapping {
@@ -96,8 +99,79 @@ impl Mapping {
             bottom: yr.end,
             x,
             y,
+            title: String::new(),
         }
     }
+
+    /// The mapping with the chart's title.
+    pub(crate) fn titled(self, title: impl Into<String>) -> Self {
+        Mapping {
+            title: title.into(),
+            ..self
+        }
+    }
+}
+
+/// The closed envelope of one speed's feasible runs in (a_y, a_x): the right side upwards,
+/// the left side back down, closed at a_y = 0 (empty for fewer than two feasible runs).
+pub(crate) fn envelope<'a>(runs: impl Iterator<Item = &'a RunPoint>) -> Vec<(f64, f64)> {
+    let mut feasible: Vec<&RunPoint> = runs.filter(|r| r.feasible()).collect();
+    if feasible.len() < 2 {
+        return Vec::new();
+    }
+    feasible.sort_by(|a, b| a.ax.total_cmp(&b.ax));
+    let (first, last) = (feasible[0].ax, feasible[feasible.len() - 1].ax);
+    let mut path = vec![(0.0, first)];
+    path.extend(feasible.iter().map(|r| (r.ay, r.ax)));
+    path.push((0.0, last));
+    path.extend(feasible.iter().rev().map(|r| (-r.ay, r.ax)));
+    path.push((0.0, first));
+    path
+}
+
+/// Widens the x or the y range about its centre so that both axes have the same scale on a
+/// plot of `plot` = (width, height) pixels: one m/s² is as long across as up.
+pub(crate) fn equal_scale(
+    x: (f64, f64),
+    y: (f64, f64),
+    plot: (u32, u32),
+) -> ((f64, f64), (f64, f64)) {
+    let (w, h) = (f64::from(plot.0.max(1)), f64::from(plot.1.max(1)));
+    let per_px = ((x.1 - x.0) / w).max((y.1 - y.0) / h);
+    let widen = |(lo, hi): (f64, f64), px: f64| {
+        let mid = 0.5 * (lo + hi);
+        let half = 0.5 * per_px * px;
+        (mid - half, mid + half)
+    };
+    (widen(x, w), widen(y, h))
+}
+
+/// The legend entries of a comparison: A dashed, B solid.
+pub(crate) fn compare_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+) -> DrawResult<()>
+where
+    CT::From: Clone + 'static,
+{
+    let grey = RGBColor(60, 60, 60);
+    chart
+        .draw_series(std::iter::empty::<PathElement<CT::From>>())
+        .map_err(draw_error)?
+        .label("A: pinned result (dashed)")
+        .legend(move |(x, y)| {
+            plotters::element::DashedPathElement::new(
+                vec![(x, y), (x + 18, y)],
+                5,
+                3,
+                grey.stroke_width(2),
+            )
+        });
+    chart
+        .draw_series(std::iter::empty::<PathElement<CT::From>>())
+        .map_err(draw_error)?
+        .label("B: current result (solid)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], grey.stroke_width(2)));
+    Ok(())
 }
 
 /// A 2-D chart over f64 axes.
@@ -213,6 +287,18 @@ pub(crate) struct SurfaceOptions {
     pub pitch: f64,
 }
 
+/// Options of the comparison's difference view.
+#[derive(Clone, Debug, Deserialize)]
+pub(crate) struct DiffOptions {
+    /// The g̃ shown [m/s²].
+    pub gz: f64,
+    /// The μ shown (every μ when absent).
+    #[serde(default)]
+    pub mu: Option<f64>,
+    /// The speeds of B, in order: they give the colours.
+    pub speeds: Vec<f64>,
+}
+
 fn parse<T: for<'de> Deserialize<'de>>(json: &str, what: &str) -> Result<T, JsError> {
     serde_json::from_str(json).map_err(|e| JsError::new(&format!("bad {what} options: {e}")))
 }
@@ -249,24 +335,34 @@ fn to_svg<T>(
     Ok(svg)
 }
 
+// Each chart takes the records of the current result and those of a pinned result A
+// (`pinned`, empty when nothing is pinned), and returns its mapping (with its title) as JSON.
+
 /// The g-g slice on a canvas.
 #[wasm_bindgen(js_name = drawGg)]
 pub fn draw_gg(
     canvas: web_sys::HtmlCanvasElement,
     records: &[f64],
+    pinned: &[f64],
     options: &str,
 ) -> Result<String, JsError> {
     let o: GgOptions = parse(options, "g-g")?;
-    let runs = parse_records(records);
-    on_canvas(canvas, |a| gg::draw(a, &runs, &o))
+    let (runs, runs_a) = (parse_records(records), parse_records(pinned));
+    on_canvas(canvas, |a| gg::draw(a, &runs, &runs_a, &o))
 }
 
 /// The g-g slice as SVG.
 #[wasm_bindgen(js_name = svgGg)]
-pub fn svg_gg(records: &[f64], options: &str, width: u32, height: u32) -> Result<String, JsError> {
+pub fn svg_gg(
+    records: &[f64],
+    pinned: &[f64],
+    options: &str,
+    width: u32,
+    height: u32,
+) -> Result<String, JsError> {
     let o: GgOptions = parse(options, "g-g")?;
-    let runs = parse_records(records);
-    to_svg(width, height, |a| gg::draw(a, &runs, &o))
+    let (runs, runs_a) = (parse_records(records), parse_records(pinned));
+    to_svg(width, height, |a| gg::draw(a, &runs, &runs_a, &o))
 }
 
 /// The κ inspector on a canvas.
@@ -274,22 +370,24 @@ pub fn svg_gg(records: &[f64], options: &str, width: u32, height: u32) -> Result
 pub fn draw_kappa(
     canvas: web_sys::HtmlCanvasElement,
     records: &[f64],
+    pinned: &[f64],
     options: &str,
 ) -> Result<String, JsError> {
     let o: KappaOptions = parse(options, "κ")?;
-    on_canvas(canvas, |a| kappa::draw(a, records, &o))
+    on_canvas(canvas, |a| kappa::draw(a, records, pinned, &o))
 }
 
 /// The κ inspector as SVG.
 #[wasm_bindgen(js_name = svgKappa)]
 pub fn svg_kappa(
     records: &[f64],
+    pinned: &[f64],
     options: &str,
     width: u32,
     height: u32,
 ) -> Result<String, JsError> {
     let o: KappaOptions = parse(options, "κ")?;
-    to_svg(width, height, |a| kappa::draw(a, records, &o))
+    to_svg(width, height, |a| kappa::draw(a, records, pinned, &o))
 }
 
 /// The 3-D g-g-g-v view on a canvas.
@@ -297,24 +395,54 @@ pub fn svg_kappa(
 pub fn draw_surface(
     canvas: web_sys::HtmlCanvasElement,
     records: &[f64],
+    pinned: &[f64],
     options: &str,
 ) -> Result<String, JsError> {
     let o: SurfaceOptions = parse(options, "3-D")?;
-    let runs = parse_records(records);
-    on_canvas(canvas, |a| surface::draw(a, &runs, &o))
+    let (runs, runs_a) = (parse_records(records), parse_records(pinned));
+    on_canvas(canvas, |a| surface::draw(a, &runs, &runs_a, &o))
 }
 
 /// The 3-D g-g-g-v view as SVG.
 #[wasm_bindgen(js_name = svgSurface)]
 pub fn svg_surface(
     records: &[f64],
+    pinned: &[f64],
     options: &str,
     width: u32,
     height: u32,
 ) -> Result<String, JsError> {
     let o: SurfaceOptions = parse(options, "3-D")?;
-    let runs = parse_records(records);
-    to_svg(width, height, |a| surface::draw(a, &runs, &o))
+    let (runs, runs_a) = (parse_records(records), parse_records(pinned));
+    to_svg(width, height, |a| surface::draw(a, &runs, &runs_a, &o))
+}
+
+/// The comparison's difference view a_y,max(B) − a_y,max(A) on a canvas: returns its
+/// mapping, title and `differences` ([v, a_x, Δa_y] each) as JSON.
+#[wasm_bindgen(js_name = drawDiff)]
+pub fn draw_diff(
+    canvas: web_sys::HtmlCanvasElement,
+    records: &[f64],
+    pinned: &[f64],
+    options: &str,
+) -> Result<String, JsError> {
+    let o: DiffOptions = parse(options, "difference")?;
+    let (runs, runs_a) = (parse_records(records), parse_records(pinned));
+    on_canvas(canvas, |a| diff::draw(a, &runs, &runs_a, &o))
+}
+
+/// The difference view as SVG.
+#[wasm_bindgen(js_name = svgDiff)]
+pub fn svg_diff(
+    records: &[f64],
+    pinned: &[f64],
+    options: &str,
+    width: u32,
+    height: u32,
+) -> Result<String, JsError> {
+    let o: DiffOptions = parse(options, "difference")?;
+    let (runs, runs_a) = (parse_records(records), parse_records(pinned));
+    to_svg(width, height, |a| diff::draw(a, &runs, &runs_a, &o))
 }
 
 /// A single run's time series on a canvas: `columns` is `SingleRun.flat()` (the columns of
@@ -356,5 +484,49 @@ mod tests {
         // One value: the range holds it.
         let (lo, hi) = padded(-9.0, -9.0);
         assert!(lo < -9.0 && hi > -9.0, "{lo} {hi}");
+    }
+
+    /// The g-g slice has one scale on both axes: its mapping's pixels per m/s² are the same
+    /// across and up (to a pixel's rounding), for a wide and a tall chart.
+    #[test]
+    fn the_gg_slice_has_equal_scales() {
+        let runs: Vec<RunPoint> = [-20.0, -10.0, 0.0, 5.0]
+            .iter()
+            .map(|&ax| RunPoint {
+                gz: 9.81,
+                mu: 1.0,
+                v: 40.0,
+                ax,
+                status: Status::Understeer,
+                ay: 12.0,
+                kappa: f64::NAN,
+            })
+            .collect();
+        let o = GgOptions {
+            gz: 9.81,
+            speeds: vec![40.0],
+            mus: vec![1.0],
+            circle: None,
+        };
+        for (w, h) in [(900, 680), (600, 900)] {
+            let mut svg = String::new();
+            let m = {
+                let area = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+                gg::draw(area, &runs, &[], &o).unwrap()
+            };
+            let sx = f64::from(m.right - m.left) / (m.x[1] - m.x[0]);
+            let sy = f64::from(m.bottom - m.top) / (m.y[1] - m.y[0]);
+            assert!(
+                (sx / sy - 1.0).abs() < 0.01,
+                "{w}×{h}: {sx} vs {sy} px per m/s²"
+            );
+            // The envelope is inside.
+            assert!(m.x[0] <= -12.0 && m.x[1] >= 12.0 && m.y[0] <= -20.0 && m.y[1] >= 5.0);
+            assert!(
+                m.title.starts_with("g-g slice at v = 40 m/s"),
+                "{}",
+                m.title
+            );
+        }
     }
 }

@@ -1,35 +1,41 @@
-//! The 3-D g-g-g-v view: the envelope of every speed at one g̃, in (a_y, a_x, v), rotatable.
+//! The 3-D g-g-g-v view: the envelope of every speed at one g̃, in (a_y, a_x, v), rotatable;
+//! a pinned result A dashed in the same colours. Each axis is named once, at its end; the
+//! ticks carry numbers only.
 
 use gggv::num::max_of;
+use plotters::coord::ranged1d::{BoldPoints, Ranged};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    draw_error, draw_legend, extent, finite_range, mu_label, series_color, DrawResult, RunPoint,
-    SurfaceOptions,
+    compare_legend, draw_error, draw_legend, extent, finite_range, mu_label, series_color,
+    DrawResult, Mapping, RunPoint, SurfaceOptions,
 };
+
+/// Tick labels per axis (plotters' default).
+const TICKS: usize = 10;
 
 pub(crate) fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     runs: &[RunPoint],
+    pinned: &[RunPoint],
     o: &SurfaceOptions,
-) -> DrawResult<()> {
+) -> DrawResult<Mapping> {
     root.fill(&WHITE).map_err(draw_error)?;
     let slice: Vec<&RunPoint> = runs.iter().filter(|r| r.in_slice(o.gz, o.mu)).collect();
-    let ay = max_of(1.0, slice.iter().filter(|r| r.feasible()).map(|r| r.ay));
-    let (ax0, ax1) = extent(slice.iter().map(|r| r.ax));
-    let (v0, v1) = extent(slice.iter().map(|r| r.v));
+    let slice_a: Vec<&RunPoint> = pinned.iter().filter(|r| r.in_slice(o.gz, o.mu)).collect();
+    let both = || slice.iter().chain(slice_a.iter());
+    let ay = max_of(1.0, both().filter(|r| r.feasible()).map(|r| r.ay));
+    let (ax0, ax1) = extent(both().map(|r| r.ax));
+    let (v0, v1) = extent(both().map(|r| r.v));
     let (ax0, ax1) = finite_range(ax0, ax1);
     let (v0, v1) = finite_range(v0, v1);
+    let mut title = format!("g-g-g-v envelope at g̃ = {} m/s²{}", o.gz, mu_label(o.mu));
+    if !pinned.is_empty() {
+        title.push_str(": A dashed, B solid");
+    }
     let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!(
-                "g-g-g-v envelope at g̃ = {} m/s²{} (drag to rotate)",
-                o.gz,
-                mu_label(o.mu)
-            ),
-            ("sans-serif", 17),
-        )
+        .caption(format!("{title} (drag to rotate)"), ("sans-serif", 17))
         .margin(10)
         .build_cartesian_3d(-ay..ay, ax0..ax1, v0..v1)
         .map_err(draw_error)?;
@@ -39,20 +45,55 @@ pub(crate) fn draw<DB: DrawingBackend>(
         p.scale = 0.8;
         p.into_matrix()
     });
+    // Each axis is named once, at its last tick (the ticks plotters draws: its key points
+    // for the default 10 labels); the other ticks carry numbers only.
+    let last_tick = |lo: f64, hi: f64| {
+        let r: plotters::coord::types::RangedCoordf64 = (lo..hi).into();
+        r.key_points(BoldPoints(TICKS))
+            .last()
+            .copied()
+            .unwrap_or(hi)
+    };
+    let last = [last_tick(-ay, ay), last_tick(ax0, ax1), last_tick(v0, v1)];
+    let named = |x: &f64, last: f64, name: &str| {
+        if *x == last {
+            format!("{x:.0} {name}")
+        } else {
+            format!("{x:.0}")
+        }
+    };
     chart
         .configure_axes()
+        .x_labels(TICKS)
+        .y_labels(TICKS)
+        .z_labels(TICKS)
         .light_grid_style(RGBColor(230, 230, 230))
         .max_light_lines(3)
-        .x_formatter(&|x| format!("a_y {x:.0}"))
-        .y_formatter(&|y| format!("a_x {y:.0}"))
-        .z_formatter(&|z| format!("v {z:.0}"))
+        .x_formatter(&|x| named(x, last[0], "a_y [m/s²]"))
+        .y_formatter(&|y| named(y, last[1], "a_x [m/s²]"))
+        .z_formatter(&|z| named(z, last[2], "v [m/s]"))
         .draw()
         .map_err(draw_error)?;
-    let mut speeds: Vec<f64> = slice.iter().map(|r| r.v).collect();
+    let mut speeds: Vec<f64> = both().map(|r| r.v).collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
     for (i, &v) in speeds.iter().enumerate() {
         let color = series_color(i);
+        let mut fa: Vec<&&RunPoint> = slice_a
+            .iter()
+            .filter(|r| r.v == v && r.feasible())
+            .collect();
+        fa.sort_by(|a, b| a.ax.total_cmp(&b.ax));
+        if fa.len() >= 2 {
+            let mut path = vec![(0.0, fa[0].ax, v)];
+            path.extend(fa.iter().map(|r| (r.ay, r.ax, v)));
+            path.push((0.0, fa[fa.len() - 1].ax, v));
+            path.extend(fa.iter().rev().map(|r| (-r.ay, r.ax, v)));
+            path.push((0.0, fa[0].ax, v));
+            chart
+                .draw_series(DashedLineSeries::new(path, 7, 5, color.stroke_width(2)))
+                .map_err(draw_error)?;
+        }
         let mut f: Vec<&&RunPoint> = slice.iter().filter(|r| r.v == v && r.feasible()).collect();
         f.sort_by(|a, b| a.ax.total_cmp(&b.ax));
         if f.len() < 2 {
@@ -71,6 +112,10 @@ pub(crate) fn draw<DB: DrawingBackend>(
                 PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
             });
     }
+    if !pinned.is_empty() {
+        compare_legend(&mut chart)?;
+    }
     draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
-    root.present().map_err(draw_error)
+    root.present().map_err(draw_error)?;
+    Ok(Mapping::default().titled(title))
 }
