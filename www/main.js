@@ -9,8 +9,8 @@
 // with a finished run.
 
 import init, * as W from './pkg-st/gggv_web.js';
-import { Editor, FIELDS } from './editor.js';
-import { OcdEditor, ocdWords } from './ocd-editor.js';
+import { Editor, FIELDS, setFields } from './editor.js';
+import { OcdEditor, setWords } from './ocd-editor.js';
 import { HOLD_NOTE, PHASES, STOP_REASONS, nearest, toData, wireDownloads } from './charts.js';
 
 const $ = (id) => document.getElementById(id);
@@ -210,7 +210,8 @@ const editor = new Editor($('params'), {
 
 function edited(setup, parseErrors) {
   const errors = new Map();
-  for (const [path, msg] of parseErrors) errors.set(path.startsWith('vehicle_dynamics') || path.startsWith('drivetrain.') || path.startsWith('steering_actuator.') ? path : path.split('.').slice(0, 2).join('.'), msg);
+  // An error at a range's part (grid.v.min) is shown at the range; OCD keys as they are.
+  for (const [path, msg] of parseErrors) errors.set(path.startsWith('vehicle_dynamics') || path.startsWith('drivetrain.') || path.startsWith('steering_actuator.') || FIELDS[path] ? path : path.split('.').slice(0, -1).join('.'), msg);
   let ok = errors.size === 0;
   // The core checks the values that did parse (unparsable fields keep their last value).
   const check = JSON.parse(W.checkSetup(JSON.stringify(setup)));
@@ -394,7 +395,14 @@ function valueText(v) {
 
 /** "mass m 782 → 850 kg": each setting and parameter that differs between A and B, in words. */
 function differenceWords(d) {
-  const [label, unit] = d.key === 'model' ? ['model', ''] : FIELDS[d.key] ?? ocdWords(d.key);
+  let label = 'model';
+  let unit = '';
+  if (FIELDS[d.key]) ({ label, unit } = FIELDS[d.key]);
+  else if (d.key !== 'model') {
+    const w = JSON.parse(W.ocdWords(d.key));
+    ({ label, unit } = w);
+    if (w.wheel) label += ` (${w.wheel.replace('_', ' ')})`;
+  }
   return `${label}: ${valueText(d.a)} → ${valueText(d.b)}${unit && unit !== '–' ? ` ${unit}` : ''}`;
 }
 
@@ -821,6 +829,8 @@ async function main() {
   STATUS_NAMES = W.statusNames();
   PHASE_NAMES = W.phaseNames();
   MODELS = new Map(JSON.parse(W.models()).map((m) => [m.name, m]));
+  setFields(W.editorFields());
+  setWords((key) => JSON.parse(W.ocdWords(key)));
   for (const m of MODELS.values()) if (m.listed) $('model').append(new Option(m.title, m.name));
   $('model').addEventListener('change', () => {
     const m = $('model').value;

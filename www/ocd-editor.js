@@ -22,25 +22,14 @@ const GROUPS = [
   ['Drivetrain and steering actuator', (k) => k.startsWith('drivetrain.') || k.startsWith('steering_actuator.')],
 ];
 
-/** The unit an OCD key's suffix names. */
-function unit(key) {
-  const rules = [[/_kgpm2/, 'kg·m²'], [/_kgm2/, 'kg·m²'], [/_kgpm3/, 'kg/m³'], [/_kg/, 'kg'], [/_Nspm/, 'N·s/m'], [/_Npm/, 'N/m'], [/_radps/, 'rad/s'], [/_rad/, 'rad'], [/_mps/, 'm/s'], [/_m2/, 'm²'], [/_m(\.|$)/, 'm'], [/_s$/, 's'], [/T_PT1/, 's']];
-  for (const [re, u] of rules) if (re.test(key)) return u;
-  return '';
+/** How an OCD key reads, `{label, unit, wheel}`: the core's `ocdWords` (set by the page once
+ *  the wasm module is loaded), so the page keeps no table of units. */
+let words = () => ({ label: '', unit: '', wheel: null });
+export function setWords(fn) {
+  words = fn;
 }
-
-/** A readable label: the key without its common prefix. */
-function label(key) {
-  return key.replace('vehicle_dynamics_double_track.', '').replace(/\.tire_model\.[a-z_]+\./, '.tire_model.').replace('z.tire_model.', 'tire: ').replace(/_/g, ' ');
-}
-
-/** [label, unit] of an OCD key, for the comparison's list of differences (a wheel's tire
- *  key names its wheel). */
-export function ocdWords(key) {
-  const wheel = /\.tire_model\.([a-z_]+)\./.exec(key)?.[1];
-  const text = label(key).replace(/ (kgpm2|kgm2|kgpm3|kg|Nspm|Npm|radps|rad|mps|m2|m|s)(?=$|\.)/, '');
-  return [wheel ? `${text} (${wheel.replace('_', ' ')})` : text, unit(key)];
-}
+const unit = (key) => words(key).unit;
+const label = (key) => words(key).label;
 
 function el(tag, attrs = {}, ...children) {
   const e = document.createElement(tag);

@@ -23,9 +23,7 @@ impl Setup {
         let mut value: serde_json::Value = if trimmed.starts_with('{') {
             serde_json::from_str(text).map_err(|e| config_err(format!("invalid JSON: {e}")))?
         } else {
-            let t: toml::Table =
-                toml::from_str(text).map_err(|e| config_err(format!("invalid TOML: {e}")))?;
-            toml_to_json(toml::Value::Table(t), "").map_err(config_err)?
+            toml_value(text).map_err(config_err)?
         };
         if let Some(inner) = value.get("setup") {
             value = inner.clone();
@@ -163,7 +161,25 @@ fn from_json_value(value: serde_json::Value) -> std::result::Result<Setup, Strin
     })
 }
 
+/// TOML settings as JSON.
+#[cfg(feature = "toml")]
+fn toml_value(text: &str) -> std::result::Result<serde_json::Value, String> {
+    let t: toml::Table = toml::from_str(text).map_err(|e| format!("invalid TOML: {e}"))?;
+    toml_to_json(toml::Value::Table(t), "")
+}
+
+/// Without the `toml` feature (the web page's build) settings are JSON only.
+#[cfg(not(feature = "toml"))]
+fn toml_value(_text: &str) -> std::result::Result<serde_json::Value, String> {
+    Err(
+        "invalid JSON: expected a JSON object of settings ('{' first); \
+         TOML settings are read by the command line"
+            .into(),
+    )
+}
+
 /// TOML to JSON, refusing non-finite numbers (JSON cannot hold them) with the key's name.
+#[cfg(feature = "toml")]
 fn toml_to_json(v: toml::Value, path: &str) -> std::result::Result<serde_json::Value, String> {
     use serde_json::Value as J;
     Ok(match v {

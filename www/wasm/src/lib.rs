@@ -9,6 +9,7 @@
 mod carfile;
 mod charts;
 mod compare;
+mod fields;
 mod records;
 
 use gggv::export;
@@ -26,6 +27,7 @@ use wasm_bindgen::prelude::*;
 pub use carfile::*;
 pub use charts::*;
 pub use compare::*;
+pub use fields::*;
 pub use records::{
     phase_names, record_layout, status_names, stop_reason_names, Field, RECORD_STRIDE,
 };

@@ -6,8 +6,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    compare_legend, draw_error, draw_legend, extent, mu_label, padded, parse_records, series_color,
-    DrawResult, KappaOptions, Mapping, RunPoint,
+    by_x, compare_legend, draw_error, draw_legend, extent, mu_label, padded, parse_records,
+    series_color, DrawResult, KappaOptions, Mapping, RunPoint,
 };
 
 pub(crate) fn draw<DB: DrawingBackend>(
@@ -59,7 +59,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
             .filter(|r| r.v == v)
             .map(|r| (r.ax, r.kappa))
             .collect();
-        pts_a.sort_by(|a, b| a.0.total_cmp(&b.0));
+        pts_a.sort_by(by_x);
         chart
             .draw_series(DashedLineSeries::new(pts_a, 7, 5, color.stroke_width(2)))
             .map_err(draw_error)?;
@@ -68,7 +68,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
             .filter(|r| r.v == v)
             .map(|r| (r.ax, r.kappa))
             .collect();
-        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        pts.sort_by(by_x);
         chart
             .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
             .map_err(draw_error)?

@@ -112,6 +112,19 @@ impl Mapping {
     }
 }
 
+// The charts sort with these named functions, not closures: each closure (and each inside a
+// function generic over the drawing backend) would compile its own copy of the sort.
+
+/// Orders runs by a_x.
+pub(crate) fn by_ax(a: &&RunPoint, b: &&RunPoint) -> std::cmp::Ordering {
+    a.ax.total_cmp(&b.ax)
+}
+
+/// Orders points by x.
+pub(crate) fn by_x(a: &(f64, f64), b: &(f64, f64)) -> std::cmp::Ordering {
+    a.0.total_cmp(&b.0)
+}
+
 /// The closed envelope of one speed's feasible runs in (a_y, a_x): the right side upwards,
 /// the left side back down, closed at a_y = 0 (empty for fewer than two feasible runs).
 pub(crate) fn envelope<'a>(runs: impl Iterator<Item = &'a RunPoint>) -> Vec<(f64, f64)> {
@@ -119,7 +132,7 @@ pub(crate) fn envelope<'a>(runs: impl Iterator<Item = &'a RunPoint>) -> Vec<(f64
     if feasible.len() < 2 {
         return Vec::new();
     }
-    feasible.sort_by(|a, b| a.ax.total_cmp(&b.ax));
+    feasible.sort_by(by_ax);
     let (first, last) = (feasible[0].ax, feasible[feasible.len() - 1].ax);
     let mut path = vec![(0.0, first)];
     path.extend(feasible.iter().map(|r| (r.ay, r.ax)));

@@ -8,8 +8,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{
-    compare_legend, draw_error, draw_legend, extent, finite_range, mu_label, series_color,
-    DrawResult, Mapping, RunPoint, SurfaceOptions,
+    compare_legend, draw_error, draw_legend, envelope, extent, finite_range, mu_label,
+    series_color, DrawResult, Mapping, RunPoint, SurfaceOptions,
 };
 
 /// Tick labels per axis (plotters' default).
@@ -45,19 +45,22 @@ pub(crate) fn draw<DB: DrawingBackend>(
         p.scale = 0.8;
         p.into_matrix()
     });
-    // Each axis is named once, at its last tick (the ticks plotters draws: its key points
-    // for the default 10 labels); the other ticks carry numbers only.
-    let last_tick = |lo: f64, hi: f64| {
+    // Each axis is named once, in place of its middle tick's number (the ticks plotters
+    // draws: its key points for 10 labels), so the name sits mid-axis whatever the rotation;
+    // the other ticks carry numbers only.
+    let middle_tick = |lo: f64, hi: f64| {
         let r: plotters::coord::types::RangedCoordf64 = (lo..hi).into();
-        r.key_points(BoldPoints(TICKS))
-            .last()
-            .copied()
-            .unwrap_or(hi)
+        let ticks = r.key_points(BoldPoints(TICKS));
+        ticks.get(ticks.len() / 2).copied().unwrap_or(f64::NAN)
     };
-    let last = [last_tick(-ay, ay), last_tick(ax0, ax1), last_tick(v0, v1)];
-    let named = |x: &f64, last: f64, name: &str| {
-        if *x == last {
-            format!("{x:.0} {name}")
+    let middle = [
+        middle_tick(-ay, ay),
+        middle_tick(ax0, ax1),
+        middle_tick(v0, v1),
+    ];
+    let named = |x: &f64, middle: f64, name: &str| {
+        if *x == middle {
+            name.to_string()
         } else {
             format!("{x:.0}")
         }
@@ -69,9 +72,9 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .z_labels(TICKS)
         .light_grid_style(RGBColor(230, 230, 230))
         .max_light_lines(3)
-        .x_formatter(&|x| named(x, last[0], "a_y [m/s²]"))
-        .y_formatter(&|y| named(y, last[1], "a_x [m/s²]"))
-        .z_formatter(&|z| named(z, last[2], "v [m/s]"))
+        .x_formatter(&|x| named(x, middle[0], "a_y [m/s²]"))
+        .y_formatter(&|y| named(y, middle[1], "a_x [m/s²]"))
+        .z_formatter(&|z| named(z, middle[2], "v [m/s]"))
         .draw()
         .map_err(draw_error)?;
     let mut speeds: Vec<f64> = both().map(|r| r.v).collect();
@@ -79,31 +82,23 @@ pub(crate) fn draw<DB: DrawingBackend>(
     speeds.dedup();
     for (i, &v) in speeds.iter().enumerate() {
         let color = series_color(i);
-        let mut fa: Vec<&&RunPoint> = slice_a
-            .iter()
-            .filter(|r| r.v == v && r.feasible())
+        let at = |r: &&&RunPoint| r.v == v;
+        let path_a: Vec<(f64, f64, f64)> = envelope(slice_a.iter().filter(at).copied())
+            .into_iter()
+            .map(|(ay, ax)| (ay, ax, v))
             .collect();
-        fa.sort_by(|a, b| a.ax.total_cmp(&b.ax));
-        if fa.len() >= 2 {
-            let mut path = vec![(0.0, fa[0].ax, v)];
-            path.extend(fa.iter().map(|r| (r.ay, r.ax, v)));
-            path.push((0.0, fa[fa.len() - 1].ax, v));
-            path.extend(fa.iter().rev().map(|r| (-r.ay, r.ax, v)));
-            path.push((0.0, fa[0].ax, v));
+        if !path_a.is_empty() {
             chart
-                .draw_series(DashedLineSeries::new(path, 7, 5, color.stroke_width(2)))
+                .draw_series(DashedLineSeries::new(path_a, 7, 5, color.stroke_width(2)))
                 .map_err(draw_error)?;
         }
-        let mut f: Vec<&&RunPoint> = slice.iter().filter(|r| r.v == v && r.feasible()).collect();
-        f.sort_by(|a, b| a.ax.total_cmp(&b.ax));
-        if f.len() < 2 {
+        let path: Vec<(f64, f64, f64)> = envelope(slice.iter().filter(at).copied())
+            .into_iter()
+            .map(|(ay, ax)| (ay, ax, v))
+            .collect();
+        if path.is_empty() {
             continue;
         }
-        let mut path = vec![(0.0, f[0].ax, v)];
-        path.extend(f.iter().map(|r| (r.ay, r.ax, v)));
-        path.push((0.0, f[f.len() - 1].ax, v));
-        path.extend(f.iter().rev().map(|r| (-r.ay, r.ax, v)));
-        path.push((0.0, f[0].ax, v));
         chart
             .draw_series(LineSeries::new(path, color.stroke_width(2)))
             .map_err(draw_error)?
