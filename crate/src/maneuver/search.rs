@@ -223,6 +223,19 @@ pub(super) fn hold<M: VehicleModel>(
 
 /// An observation of a plant whose model no longer gives finite outputs: NaN values, so the
 /// hold's numbers show it.
+// Sorted through named functions, not closures: a closure inside this code, generic over the
+// model, would compile one copy of the sort per model (the wasm's size).
+
+/// Orders (δ, a_y) pairs by δ.
+fn by_delta(a: &(f64, f64), b: &(f64, f64)) -> std::cmp::Ordering {
+    a.0.total_cmp(&b.0)
+}
+
+/// Orders (δ, a_y, β) triples by δ.
+fn by_delta3(a: &(f64, f64, f64), b: &(f64, f64, f64)) -> std::cmp::Ordering {
+    a.0.total_cmp(&b.0)
+}
+
 fn last_or_start<M: VehicleModel>(plant: &Plant<M>) -> Observation {
     let mut o = Observation::nan(plant.steps);
     o.out = plant.model.outputs();
@@ -317,9 +330,9 @@ pub(super) fn search<M: VehicleModel>(
         found.holds.push(test);
         if test.verdict == Verdict::Steady {
             steady.push((delta, test.ay_vf_mps2));
-            steady.sort_by(|a, b| a.0.total_cmp(&b.0));
+            steady.sort_by(by_delta);
             steady_beta.push((delta, test.ay_vf_mps2, test.beta_rad));
-            steady_beta.sort_by(|a, b| a.0.total_cmp(&b.0));
+            steady_beta.sort_by(by_delta3);
             if found
                 .best
                 .is_none_or(|(b, _)| test.ay_corr_mps2 > b.ay_corr_mps2)
