@@ -574,6 +574,7 @@ test('an own car file runs as `--model FILE.json`, its gggv.json alone reproduce
     // The editor shows the car's parameters.
     assert.equal(await page.inputValue(`[id="f-${MASS}"]`), '850');
     assert.match(await page.textContent('#model option:checked'), /parameters from a file: mf52-850kg\.json/);
+    await page.locator('#editor').screenshot({ path: path.join(shots, 'car-file-editor.png') });
     csv = await download(page, 'download-csv');
     const json = await download(page, 'download-json');
     const config = writeTemp('gggv.json', json);
@@ -671,10 +672,10 @@ test('A/B: pin, change the mass, run: both envelopes, the difference view (the t
     assert.match(await page.evaluate(() => window.__gggvMappings.gg.title), /A dashed, B solid/);
     await page.check('#overlay');
     await page.waitForTimeout(300);
-    fs.mkdirSync(path.join(root, 'docs'), { recursive: true });
     await page.locator('#views').screenshot({ path: path.join(shots, 'compare.png') });
     await page.locator('#card-gg').screenshot({ path: path.join(shots, 'compare-gg.png') });
     await page.locator('#card-diff').screenshot({ path: path.join(shots, 'compare-diff.png') });
+    await page.locator('#compare').screenshot({ path: path.join(shots, 'compare-differences.png') });
     hash = await page.evaluate(() => location.hash);
     assert.match(hash, /^#v2=/);
     assert.deepEqual(b.errors, []);

@@ -12,8 +12,10 @@ use super::{
     series_color, DrawResult, Mapping, RunPoint, SurfaceOptions,
 };
 
-/// Tick labels per axis (plotters' default).
+/// Tick labels per axis (plotters' default), fewer across a_y so that its name fits between
+/// the numbers beside it.
 const TICKS: usize = 10;
+const AY_TICKS: usize = 6;
 
 pub(crate) fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
@@ -48,15 +50,15 @@ pub(crate) fn draw<DB: DrawingBackend>(
     // Each axis is named once, in place of its middle tick's number (the ticks plotters
     // draws: its key points for 10 labels), so the name sits mid-axis whatever the rotation;
     // the other ticks carry numbers only.
-    let middle_tick = |lo: f64, hi: f64| {
+    let middle_tick = |lo: f64, hi: f64, n: usize| {
         let r: plotters::coord::types::RangedCoordf64 = (lo..hi).into();
-        let ticks = r.key_points(BoldPoints(TICKS));
+        let ticks = r.key_points(BoldPoints(n));
         ticks.get(ticks.len() / 2).copied().unwrap_or(f64::NAN)
     };
     let middle = [
-        middle_tick(-ay, ay),
-        middle_tick(ax0, ax1),
-        middle_tick(v0, v1),
+        middle_tick(-ay, ay, AY_TICKS),
+        middle_tick(ax0, ax1, TICKS),
+        middle_tick(v0, v1, TICKS),
     ];
     let named = |x: &f64, middle: f64, name: &str| {
         if *x == middle {
@@ -67,7 +69,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
     };
     chart
         .configure_axes()
-        .x_labels(TICKS)
+        .x_labels(AY_TICKS)
         .y_labels(TICKS)
         .z_labels(TICKS)
         .light_grid_style(RGBColor(230, 230, 230))
