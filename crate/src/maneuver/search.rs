@@ -221,8 +221,6 @@ pub(super) fn hold<M: VehicleModel>(
     Ok((test, plant, last.q))
 }
 
-/// An observation of a plant whose model no longer gives finite outputs: NaN values, so the
-/// hold's numbers show it.
 // Sorted through named functions, not closures: a closure inside this code, generic over the
 // model, would compile one copy of the sort per model (the wasm's size).
 
@@ -236,6 +234,8 @@ fn by_delta3(a: &(f64, f64, f64), b: &(f64, f64, f64)) -> std::cmp::Ordering {
     a.0.total_cmp(&b.0)
 }
 
+/// An observation of a plant whose model no longer gives finite outputs: NaN values, so the
+/// hold's numbers show it.
 fn last_or_start<M: VehicleModel>(plant: &Plant<M>) -> Observation {
     let mut o = Observation::nan(plant.steps);
     o.out = plant.model.outputs();
