@@ -286,8 +286,13 @@ fn setup_of(mut value: Value) -> Result<Setup> {
         .to_string();
     crate::registry::find(&model)?;
     expand_car(&mut value)?;
-    let setup = Setup::from_text(&value.to_string(), "the share link", None, None)?;
+    let mut setup = Setup::from_text(&value.to_string(), "the share link", None, None)?;
     setup.validate()?;
+    if setup.model == OCD_FILE {
+        // The car's values as the loader writes them (`800` and `800.0` are one mass), so a
+        // link read and written again is the same link.
+        setup.ocd.set = setup.ocd_params()?.to_json_map().into_iter().collect();
+    }
     Ok(setup)
 }
 
@@ -368,6 +373,26 @@ mod tests {
         let v: Value = serde_json::from_slice(&json).unwrap();
         assert_eq!(v["ocd"]["base"], "ocd-mf52");
         assert_eq!(v["ocd"]["set"].as_object().unwrap().len(), 1);
+    }
+
+    /// A car written with integers (as a hand-made file may be) reads back as the loader
+    /// writes it, and a link read and written again reads the same.
+    #[test]
+    fn a_car_link_round_trips_through_decode_and_encode() {
+        let mut set = OcdParams::builtin("ocd-mf52").unwrap().to_json_map();
+        set.insert(
+            "vehicle_dynamics_double_track.mass_vehicle_kg".into(),
+            serde_json::json!(850),
+        );
+        let json = serde_json::json!({"model": "ocd-file", "ocd": {"set": set}}).to_string();
+        let link = format!("v1={}", URL_SAFE_NO_PAD.encode(json));
+        let (s, v) = decode(&link).unwrap();
+        assert_eq!(
+            s.ocd.set["vehicle_dynamics_double_track.mass_vehicle_kg"],
+            serde_json::json!(850.0)
+        );
+        let again = encode(&s, &v).unwrap();
+        assert_eq!(decode(&again).unwrap(), (s, v));
     }
 
     #[test]

@@ -726,3 +726,33 @@ test('charts that read true: the g-g slice at one scale (a circle is a circle), 
     await b.close();
   }
 });
+
+test('a setup whose link would pass 32 KB says so and offers the setup as a file, which the CLI reads', async () => {
+  // An MF52 car with a 4000-row rolling-radius table of arbitrary digits: a link of it cannot
+  // be compressed below 32 KB.
+  const params = JSON.parse(fs.readFileSync(MF52_FILE, 'utf8'));
+  const n = 4000;
+  const key = 'vehicle_dynamics_double_track.tire.rolling_radius_m.velocity_scaling.';
+  params[`${key}velocity_points_mps`] = Array.from({ length: n }, (_, i) => i * 0.05);
+  params[`${key}factors`] = Array.from({ length: n }, (_, i) => 1 + 1e-4 * Math.sin(i * 1.234567));
+  const file = writeTemp('long-table.json', JSON.stringify(params));
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    await fillAll(page, [['grid.v.min', '30'], ['grid.v.max', '30'], ['grid.v.count', '1'], ['grid.gz.min', '9.81'], ['grid.gz.max', '9.81'], ['grid.gz.count', '1'], ['grid.ax.min', '0'], ['grid.ax.max', '0'], ['grid.ax.count', '1']]);
+    const sweeps = await page.evaluate(() => Number(document.body.dataset.sweeps));
+    await page.setInputFiles('#model-file', file);
+    await page.waitForFunction((k) => Number(document.body.dataset.sweeps) > k, sweeps);
+    await waitState(page, ['done']);
+    assert.equal(await page.isVisible('#link-too-long'), true);
+    assert.ok(Number(await page.getAttribute('#link-too-long', 'data-length')) > 32 * 1024);
+    assert.equal(await page.isDisabled('#copy-link'), true);
+    assert.equal(await page.evaluate(() => location.hash), '');
+    const setup = await download(page, 'download-setup');
+    const config = writeTemp('gggv.json', setup);
+    assert.equal(cliCsv(['--config', config]), await download(page, 'download-csv'));
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
