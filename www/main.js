@@ -611,8 +611,8 @@ function fileName(title) {
   const grid = `v ${r(s.grid.v)}, ax ${r(s.grid.ax)}, gz ${r(s.grid.gz)}` + (s.grid.mu.count > 1 || s.grid.mu.min !== 1 ? `, mu ${r(s.grid.mu)}` : '');
   let h = 0x811c9dc5;
   for (const c of location.hash) h = Math.imul(h ^ c.charCodeAt(0), 0x01000193) >>> 0;
-  const ab = app.pinned ? ' (A-B)' : '';
-  return `${title}${ab} - ${model} - ${grid} - setup ${h.toString(16).padStart(8, '0')}`
+  // (A comparison's charts say so in their titles: "… A dashed, B solid".)
+  return `${title} - ${model} - ${grid} - setup ${h.toString(16).padStart(8, '0')}`
     .replace(/m\/s/g, 'm-s')
     .replace(/[\\/:*?"<>|#]+/g, '-')
     .replace(/\s+/g, ' ')

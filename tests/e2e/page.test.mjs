@@ -676,6 +676,10 @@ test('A/B: pin, change the mass, run: both envelopes, the difference view (the t
     await page.locator('#card-gg').screenshot({ path: path.join(shots, 'compare-gg.png') });
     await page.locator('#card-diff').screenshot({ path: path.join(shots, 'compare-diff.png') });
     await page.locator('#compare').screenshot({ path: path.join(shots, 'compare-differences.png') });
+    // The difference view downloads as SVG, named by its title, the model and the setup.
+    const [svg] = await Promise.all([page.waitForEvent('download'), page.click('#card-diff .svg')]);
+    assert.match(svg.suggestedFilename(), /^a_y,max\(B\) − a_y,max\(A\) at g̃ = 9\.81 m-s² - ocd-mf52 - v 30…50×2, ax -9…7×3, gz 9\.81 - setup [0-9a-f]{8}\.svg$/, svg.suggestedFilename());
+    assert.match(fs.readFileSync(await svg.path(), 'utf8'), /^<svg[^>]*width="900"[\s\S]*Δa_y,max = B − A/);
     hash = await page.evaluate(() => location.hash);
     assert.match(hash, /^#v2=/);
     assert.deepEqual(b.errors, []);
