@@ -104,13 +104,13 @@ fn a_mu_sweep_exports_one_set_per_mu() {
         let e = f.build(&result).unwrap_err().to_string();
         assert!(e.contains("grid.mu") && e.contains("mu_<μ>/"), "{f}: {e}");
     }
-    let files = export::export_files(&result, &export::Format::ALL).unwrap();
+    let files = export::export_files(&result, export::Format::ALL).unwrap();
     for mu in [0.6, 0.8, 1.0] {
         let mut alone = setup.clone();
         alone.grid.mu = Range::single(mu);
         let single = sweep::run(&alone, &Hooks::default()).unwrap();
         assert_eq!(result.at_mu(mu).unwrap(), single);
-        let expected = export::export_files(&single, &export::Format::ALL).unwrap();
+        let expected = export::export_files(&single, export::Format::ALL).unwrap();
         let prefix = format!("mu_{mu}/");
         let got: Vec<(String, Vec<u8>)> = files
             .iter()
@@ -120,7 +120,7 @@ fn a_mu_sweep_exports_one_set_per_mu() {
     }
     assert_eq!(
         files.len(),
-        3 * export::export_files(&result.at_mu(1.0).unwrap(), &export::Format::ALL)
+        3 * export::export_files(&result.at_mu(1.0).unwrap(), export::Format::ALL)
             .unwrap()
             .len()
     );

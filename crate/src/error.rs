@@ -28,6 +28,12 @@ pub enum Error {
     /// The sweep was cancelled by the caller.
     #[error("the sweep was cancelled")]
     Cancelled,
+    /// The parts of a sharded sweep do not make one sweep.
+    #[error("cannot merge the parts: {message}")]
+    Merge {
+        /// Which parts and what is wrong with them.
+        message: String,
+    },
     /// A file or folder could not be written.
     #[error("cannot write {path}: {message}")]
     Write {

@@ -167,7 +167,7 @@ fn the_sweep_is_the_circle() {
 fn write_exports_writes_exactly_the_documented_layout() {
     let dir = std::env::temp_dir().join(format!("gggv-export-layout-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let written = export::write_exports(result(), &Format::ALL, &dir).unwrap();
+    let written = export::write_exports(result(), Format::ALL, &dir).unwrap();
     let mut want: Vec<PathBuf> = Vec::new();
     for frame in ["velocity_frame", "vehicle_frame"] {
         for f in [
@@ -196,7 +196,7 @@ fn write_exports_writes_exactly_the_documented_layout() {
     }
     assert_eq!(written, want);
     // The files on disk are the in-memory ones, byte for byte.
-    let mem = files(&Format::ALL);
+    let mem = files(Format::ALL);
     assert_eq!(mem.len(), written.len());
     for ((rel, bytes), path) in mem.iter().zip(&written) {
         assert_eq!(&std::fs::read(path).unwrap(), bytes, "{rel}");
@@ -206,8 +206,8 @@ fn write_exports_writes_exactly_the_documented_layout() {
 
 #[test]
 fn exports_are_deterministic_and_formats_are_built_once() {
-    let a = files(&Format::ALL);
-    let b = files(&Format::ALL);
+    let a = files(Format::ALL);
+    let b = files(Format::ALL);
     assert_eq!(a, b);
     // Across thread counts as well (the sweep is bit-identical, and so are the files).
     let one = sweep::run(

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::sweep::SweepResult;
+use crate::sweep::{PartResult, SweepResult};
 
 /// The exact header of `gggv.csv`.
 pub const CSV_HEADER: &str =
@@ -15,6 +15,15 @@ pub const CSV_HEADER: &str =
 pub const JSON_FORMAT: &str = "gggv-result";
 /// Version of the `gggv.json` layout.
 pub const JSON_VERSION: u32 = 1;
+
+/// Format tag of a shard's partial result ([`part_to_json`]).
+pub const PART_FORMAT: &str = "gggv-part";
+
+/// The file name of shard `I/N`'s partial result in its `--out` folder: the N parts of one
+/// sweep can share a folder, and `gggv merge` reads every such file of the folders it is given.
+pub fn part_file_name(shard: crate::sweep::Shard) -> String {
+    format!("gggv-part-{}-of-{}.json", shard.index, shard.count)
+}
 
 /// The header of `gggv.csv` for a μ sweep: [`CSV_HEADER`] with `mu` after `gz_mps2`.
 pub const CSV_HEADER_MU: &str =
@@ -80,12 +89,17 @@ pub struct Summary {
 impl Summary {
     /// Counts the statuses of a sweep.
     pub fn of(result: &SweepResult) -> Self {
+        Self::of_runs(&result.runs)
+    }
+
+    /// Counts the statuses of some runs (a shard's, say).
+    pub fn of_runs(runs: &[crate::maneuver::RunResult]) -> Self {
         use crate::maneuver::Status;
         let mut s = Summary {
-            runs: result.runs.len(),
+            runs: runs.len(),
             ..Summary::default()
         };
-        for r in &result.runs {
+        for r in runs {
             s.steps += r.steps;
             match r.status {
                 Status::Understeer => s.understeer += 1,
@@ -144,6 +158,50 @@ pub fn from_json(text: &str, source_name: &str) -> Result<SweepResult> {
     if version != u64::from(JSON_VERSION) {
         return Err(refuse(format!(
             "gggv.json version {version} is not supported (this gggv reads version {JSON_VERSION})"
+        )));
+    }
+    serde_path_to_error::deserialize(value)
+        .map_err(|e| refuse(format!("{}: {}", e.path(), e.inner())))
+}
+
+#[derive(Serialize)]
+struct PartOut<'a> {
+    format: &'static str,
+    version: u32,
+    #[serde(flatten)]
+    part: &'a PartResult,
+}
+
+/// A shard's partial result as JSON (read back by [`part_from_json`], joined by
+/// [`crate::sweep::merge`]); its numbers read back bit for bit.
+pub fn part_to_json(part: &PartResult) -> String {
+    serde_json::to_string_pretty(&PartOut {
+        format: PART_FORMAT,
+        version: JSON_VERSION,
+        part,
+    })
+    .expect("a part result serialises")
+}
+
+/// Reads a shard's partial result (checking its format tag and version); `source_name` (the
+/// file, for instance) goes into the error message.
+pub fn part_from_json(text: &str, source_name: &str) -> Result<PartResult> {
+    let refuse = |message: String| Error::Config {
+        source_name: source_name.to_string(),
+        message,
+    };
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| refuse(format!("invalid JSON: {e}")))?;
+    if value.get("format").and_then(|f| f.as_str()) != Some(PART_FORMAT) {
+        return Err(refuse(format!(
+            "not a gggv shard result (expected \"format\": \"{PART_FORMAT}\", as `gggv sweep \
+             --shard I/N` writes it)"
+        )));
+    }
+    let version = value.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
+    if version != u64::from(JSON_VERSION) {
+        return Err(refuse(format!(
+            "shard result version {version} is not supported (this gggv reads version {JSON_VERSION})"
         )));
     }
     serde_path_to_error::deserialize(value)

@@ -30,16 +30,28 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
 pub use gggv::{
-    csv_has_mu, from_json, to_csv, to_json, Summary, CSV_HEADER, CSV_HEADER_MU, JSON_FORMAT,
-    JSON_VERSION,
+    csv_has_mu, from_json, part_file_name, part_from_json, part_to_json, to_csv, to_json, Summary,
+    CSV_HEADER, CSV_HEADER_MU, JSON_FORMAT, JSON_VERSION, PART_FORMAT,
 };
 pub use slices::Frame;
 
 use crate::error::{Error, Result};
 use crate::sweep::SweepResult;
 
-/// One export format of [`write_exports`], by its name in [`Format::NAMES`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// One export format of [`write_exports`], by its name in [`Format::NAMES`] (strum's table:
+/// kebab-case of the variant, which [`FromStr`], [`Format::name`] and the CLI read).
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    strum::IntoStaticStr,
+    strum::VariantNames,
+    strum::VariantArray,
+)]
+#[strum(serialize_all = "kebab-case")]
 pub enum Format {
     /// `tumrt`: `tumrt/velocity_frame/*.npy` and `tumrt/vehicle_frame/*.npy` ([`tumrt`]).
     Tumrt,
@@ -54,24 +66,14 @@ pub enum Format {
 
 impl Format {
     /// Every format, in the order of [`Format::NAMES`].
-    pub const ALL: [Format; 4] = [
-        Format::Tumrt,
-        Format::GgvCsv,
-        Format::Mlts,
-        Format::Reference,
-    ];
+    pub const ALL: &'static [Format] = <Self as strum::VariantArray>::VARIANTS;
 
     /// The accepted names, one per format.
-    pub const NAMES: &'static [&'static str] = &["tumrt", "ggv-csv", "mlts", "reference"];
+    pub const NAMES: &'static [&'static str] = <Self as strum::VariantNames>::VARIANTS;
 
     /// The format's name (what [`FromStr`] accepts).
     pub fn name(self) -> &'static str {
-        match self {
-            Format::Tumrt => "tumrt",
-            Format::GgvCsv => "ggv-csv",
-            Format::Mlts => "mlts",
-            Format::Reference => "reference",
-        }
+        self.into()
     }
 
     /// The files the format writes, as paths relative to the export folder (`/`-separated).
@@ -113,7 +115,8 @@ impl FromStr for Format {
     /// Parses one name of [`Format::NAMES`] (exact, lower case).
     fn from_str(s: &str) -> Result<Self> {
         Format::ALL
-            .into_iter()
+            .iter()
+            .copied()
             .find(|f| f.name() == s)
             .ok_or_else(|| {
                 Error::invalid(

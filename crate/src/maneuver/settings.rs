@@ -9,9 +9,23 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{self, Error, Result};
 
-/// Which preset the settings started from (informational; every field is explicit).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+/// Which preset the settings started from (informational; every field is explicit). Its
+/// names are serde's and strum's from one rule ([`Procedure::NAMES`]).
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    strum::IntoStaticStr,
+    strum::VariantNames,
+    strum::VariantArray,
+)]
 #[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
 pub enum Procedure {
     /// gggv's defaults: tighter settle test, ramp continues from the step-test angle.
     #[default]
@@ -20,14 +34,30 @@ pub enum Procedure {
     Reference,
 }
 
+impl Procedure {
+    /// The accepted names (`gggv`, `reference`).
+    pub const NAMES: &'static [&'static str] = <Self as strum::VariantNames>::VARIANTS;
+
+    /// The name of `self` (one of [`Procedure::NAMES`]).
+    pub fn as_str(self) -> &'static str {
+        self.into()
+    }
+}
+
 impl std::str::FromStr for Procedure {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
-        match s {
-            "gggv" => Ok(Procedure::Gggv),
-            "reference" => Ok(Procedure::Reference),
-            _ => Err(Error::invalid("procedure", s, "allowed: gggv, reference")),
-        }
+        <Self as strum::VariantArray>::VARIANTS
+            .iter()
+            .copied()
+            .find(|p| p.as_str() == s)
+            .ok_or_else(|| {
+                Error::invalid(
+                    "procedure",
+                    s,
+                    format!("allowed: {}", Procedure::NAMES.join(", ")),
+                )
+            })
     }
 }
 

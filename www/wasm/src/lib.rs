@@ -1,8 +1,8 @@
 //! WebAssembly face of gggv: a thin mirror of the core for the page and its sweep worker.
 //!
-//! No physics lives here. The worker builds a [`SweepJob`] and runs it on the thread pool or
-//! in batches (posting the numbers of the finished runs and honouring cancel as it goes,
-//! adaptive rounds included); the main thread validates setups,
+//! No physics and no scheduling lives here. The worker builds a [`SweepJob`] (the core's
+//! [`Job`]) and runs it on the thread pool or in batches (posting the numbers of the finished
+//! runs and honouring cancel as it goes, adaptive rounds included); the main thread validates setups,
 //! encodes share links and draws the charts (plotters needs the DOM for text, so charts are
 //! never drawn in a worker).
 
@@ -10,13 +10,12 @@ mod charts;
 mod records;
 
 use gggv::export;
-use gggv::maneuver::{Procedure, RunResult, Target, TimeSeries};
+use gggv::maneuver::Procedure;
 use gggv::registry;
 use gggv::setup::Setup;
 use gggv::share::{self, View};
-use gggv::sweep::{Prepared, Refinement};
+use gggv::sweep::{Job, Part, Prepared};
 use serde::Serialize;
-use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use wasm_bindgen::prelude::*;
@@ -134,12 +133,13 @@ pub fn decode_share(fragment: &str) -> Result<String, JsError> {
     Ok(serde_json::json!({ "setup": setup, "view": view }).to_string())
 }
 
-/// A sweep in progress: run batch by batch (`runBatch`, any build), or, in the threaded
-/// build, all at once on the pool in the background (`start`, then `poll` for the runs that
-/// finished, `cancel`), so rayon balances the whole grid over its threads.
+/// A sweep in progress, glue over the core's [`Job`]: run batch by batch (`runBatch`, any
+/// build), or, in the threaded build, all at once on the pool in the background (`start`,
+/// then `poll` for the runs that finished, `cancel`), so rayon balances the whole grid over
+/// its threads.
 ///
-/// Runs are numbered in the order they are started: the cube's grid points first (run index
-/// = grid index), then, for an adaptive setup, the probes of each refinement round. The
+/// Runs are numbered as the job numbers its tasks: the cube's grid points first (run index =
+/// grid index), then, for an adaptive setup, the probes of each refinement round. The
 /// records carry their own (g̃, μ, v, a_x), so the page needs no grid arithmetic; the CSV and
 /// JSON keep the CLI's order (slice by slice, sorted by a_x).
 #[wasm_bindgen]
@@ -149,101 +149,22 @@ pub struct SweepJob {
 
 /// What the worker's thread and the pool's threads share.
 struct Shared {
-    prepared: Prepared,
-    progress: Mutex<Progress>,
-    cancel: AtomicBool,
+    prepared: Arc<Prepared>,
+    job: Mutex<Job>,
+    /// The job's cancel flag (set without waiting for the job's lock).
+    cancel: Arc<AtomicBool>,
+    /// Run indices finished since the last `poll`.
+    fresh: Mutex<Vec<usize>>,
     finished: AtomicBool,
 }
 
-/// The runs started so far and what comes next.
-struct Progress {
-    /// Every run started, by run index.
-    targets: Vec<Target>,
-    results: Vec<Option<RunResult>>,
-    /// Run indices finished since the last `poll`.
-    fresh: Vec<usize>,
-    /// The run indices of the current round (the cube, then one per refinement round).
-    round: Range<usize>,
-    /// The first run of `round` not yet handed out by `runBatch`.
-    next: usize,
-    /// The adaptive refinement, once the cube is done (adaptive setups only).
-    refinement: Option<Refinement>,
-    /// Refinement rounds started.
-    rounds: usize,
-    /// Every run in the CLI's order, once the sweep is complete.
-    complete: Option<Vec<RunResult>>,
-}
-
-impl Progress {
-    fn new(prepared: &Prepared) -> Self {
-        let n = prepared.len();
-        Progress {
-            targets: (0..n).map(|i| prepared.grid().target(i)).collect(),
-            results: vec![None; n],
-            fresh: Vec::new(),
-            round: 0..n,
-            next: 0,
-            refinement: None,
-            rounds: 0,
-            complete: None,
-        }
-    }
-
-    fn store(&mut self, index: usize, result: RunResult) {
-        self.results[index] = Some(result);
-        self.fresh.push(index);
-    }
-
-    /// Once every run of the round is in: starts the next refinement round, or completes.
-    fn advance(&mut self, prepared: &Prepared) {
-        let Some(results) = self.results[self.round.clone()]
-            .iter()
-            .cloned()
-            .collect::<Option<Vec<RunResult>>>()
-        else {
-            return;
-        };
-        let refinement = match self.refinement.as_mut() {
-            Some(r) => {
-                r.accept(results);
-                r
-            }
-            None => match Refinement::new(prepared, results) {
-                Ok(r) => self.refinement.insert(r),
-                Err(cube) => {
-                    self.complete = Some(cube);
-                    return;
-                }
-            },
-        };
-        let targets = refinement.round();
-        if targets.is_empty() {
-            self.complete = self.refinement.take().map(Refinement::into_runs);
-            return;
-        }
-        let start = self.targets.len();
-        self.targets.extend(targets);
-        self.results.resize(self.targets.len(), None);
-        self.round = start..self.targets.len();
-        self.next = start;
-        self.rounds += 1;
-    }
-}
-
 impl Shared {
-    fn lock(&self) -> MutexGuard<'_, Progress> {
-        self.progress.lock().unwrap_or_else(|e| e.into_inner())
+    fn job(&self) -> MutexGuard<'_, Job> {
+        self.job.lock().unwrap_or_else(|e| e.into_inner())
     }
 
-    /// Runs run `index` (a grid point or a probe), recording its time series when asked.
-    fn run(&self, index: usize, record: Option<&mut TimeSeries>) -> RunResult {
-        let cube = self.prepared.len();
-        if index < cube {
-            self.prepared.run_one(index, record, Some(&self.cancel))
-        } else {
-            let target = self.lock().targets[index];
-            self.prepared.run_probe(&target, record, Some(&self.cancel))
-        }
+    fn fresh(&self) -> MutexGuard<'_, Vec<usize>> {
+        self.fresh.lock().unwrap_or_else(|e| e.into_inner())
     }
 }
 
@@ -253,13 +174,13 @@ impl SweepJob {
     #[wasm_bindgen(constructor)]
     pub fn new(setup_json: &str) -> Result<SweepJob, JsError> {
         let setup = parse_setup(setup_json).map_err(js_error)?;
-        let prepared = Prepared::new(&setup).map_err(js_error)?;
-        let progress = Mutex::new(Progress::new(&prepared));
+        let job = Job::new(&setup, Part::Whole).map_err(js_error)?;
         Ok(SweepJob {
             shared: Arc::new(Shared {
-                prepared,
-                progress,
-                cancel: AtomicBool::new(false),
+                prepared: job.prepared_sweep().clone(),
+                cancel: job.cancel_flag().clone(),
+                job: Mutex::new(job),
+                fresh: Mutex::new(Vec::new()),
                 finished: AtomicBool::new(false),
             }),
         })
@@ -269,7 +190,7 @@ impl SweepJob {
     /// started; it grows while an adaptive sweep runs).
     #[wasm_bindgen(getter)]
     pub fn len(&self) -> usize {
-        self.shared.lock().targets.len()
+        self.shared.job().progress().total
     }
 
     /// Number of runs of the cube (the grid without adaptive probes).
@@ -281,7 +202,7 @@ impl SweepJob {
     /// Adaptive refinement rounds started so far.
     #[wasm_bindgen(getter)]
     pub fn rounds(&self) -> usize {
-        self.shared.lock().rounds
+        self.shared.job().progress().rounds
     }
 
     /// Whether there is nothing to run (never, for a valid setup).
@@ -291,37 +212,19 @@ impl SweepJob {
     }
 
     /// Starts every run on the thread pool and returns at once (threaded build only): the
-    /// cube, longest runs first, then each refinement round.
+    /// core's [`gggv::sweep::drive`], the cube longest runs first, then each refinement
+    /// round.
     #[cfg(feature = "threads")]
     pub fn start(&self) {
-        use rayon::prelude::*;
         let shared = self.shared.clone();
         rayon::spawn(move || {
-            loop {
-                let round = {
-                    let p = shared.lock();
-                    if p.complete.is_some() {
-                        break;
-                    }
-                    p.round.clone()
-                };
-                let order = if round.start == 0 {
-                    shared.prepared.schedule(round)
-                } else {
-                    round.collect()
-                };
-                order.into_par_iter().with_max_len(1).for_each(|i| {
-                    if shared.cancel.load(Ordering::Relaxed) {
-                        return;
-                    }
-                    let r = shared.run(i, None);
-                    shared.lock().store(i, r);
-                });
-                if shared.cancel.load(Ordering::Relaxed) {
-                    break;
-                }
-                shared.lock().advance(&shared.prepared);
-            }
+            let note = |id: usize, _: &gggv::maneuver::RunResult| shared.fresh().push(id);
+            let hooks = gggv::sweep::Hooks {
+                on_result: Some(&note),
+                ..Default::default()
+            };
+            // A cancelled job ends with `Cancelled`, which the page learns from `cancel`.
+            let _ = gggv::sweep::drive(&shared.job, &hooks);
             shared.finished.store(true, Ordering::Release);
         });
     }
@@ -329,11 +232,11 @@ impl SweepJob {
     /// Records of the runs finished since the last call: `1 + RECORD_STRIDE` numbers each,
     /// the run index first.
     pub fn poll(&self) -> Vec<f64> {
-        let mut p = self.shared.lock();
-        let fresh = std::mem::take(&mut p.fresh);
+        let fresh = std::mem::take(&mut *self.shared.fresh());
+        let job = self.shared.job();
         let mut out = Vec::with_capacity(fresh.len() * (RECORD_STRIDE + 1));
         for i in fresh {
-            if let Some(r) = &p.results[i] {
+            if let Some(r) = job.result(i) {
                 out.push(i as f64);
                 records::push(&mut out, r);
             }
@@ -359,24 +262,15 @@ impl SweepJob {
         let shared = &self.shared;
         let mut left = count;
         while left > 0 {
-            let batch = {
-                let mut p = shared.lock();
-                if p.complete.is_some() {
-                    break;
-                }
-                let end = (p.next + left).min(p.round.end);
-                let batch = p.next..end;
-                p.next = end;
-                batch
-            };
-            left -= batch.len();
-            for i in batch {
-                let r = shared.run(i, None);
-                shared.lock().store(i, r);
+            let tasks = shared.job().next_batch(left);
+            if tasks.is_empty() {
+                break;
             }
-            let mut p = shared.lock();
-            if p.next == p.round.end {
-                p.advance(&shared.prepared);
+            left -= tasks.len();
+            for task in tasks {
+                let r = task.run(&shared.prepared, None, Some(&shared.cancel));
+                shared.job().tell(task.id, r);
+                shared.fresh().push(task.id);
             }
         }
         self.poll()
@@ -417,7 +311,7 @@ impl SweepJob {
     /// Whether the sweep is complete (every run, refinement included).
     #[wasm_bindgen(js_name = isDone)]
     pub fn is_done(&self) -> bool {
-        self.shared.lock().complete.is_some()
+        self.shared.job().is_done()
     }
 
     /// `gggv.csv` of the finished sweep (the same bytes as the CLI).
@@ -468,27 +362,22 @@ impl SweepJob {
     /// [`records::series`]).
     #[wasm_bindgen(js_name = runSingle)]
     pub fn run_single(&self, index: usize) -> Result<SingleRun, JsError> {
-        let started = self.len();
-        if index >= started {
-            return Err(JsError::new(&format!(
-                "run {index} is not among the {started} runs of this sweep"
-            )));
-        }
+        let task = self.shared.job().tasks().get(index).copied();
+        let task = task.ok_or_else(|| {
+            JsError::new(&format!(
+                "run {index} is not among the {} runs of this sweep",
+                self.len()
+            ))
+        })?;
         let mut ts = gggv::maneuver::TimeSeries::default();
-        let r = self.shared.run(index, Some(&mut ts));
+        let r = task.run(&self.shared.prepared, Some(&mut ts), None);
         Ok(records::series(&r, &ts))
     }
 }
 
 impl SweepJob {
     fn result(&self) -> Result<gggv::sweep::SweepResult, JsError> {
-        let runs = self
-            .shared
-            .lock()
-            .complete
-            .clone()
-            .ok_or_else(|| JsError::new("the sweep has not finished"))?;
-        Ok(self.shared.prepared.clone().finish(runs))
+        self.shared.job().sweep_result().map_err(js_error)
     }
 }
 

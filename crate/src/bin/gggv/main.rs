@@ -16,7 +16,7 @@ use gggv::maneuver::{LimitMethod, Procedure, RunResult, Target, TimeSeries, Verd
 use gggv::model::{FrictionAxles, OcdParams};
 use gggv::registry;
 use gggv::setup::{Range, Setup, OCD_FILE};
-use gggv::sweep::{self, Hooks};
+use gggv::sweep::{self, Hooks, Job, Part, SweepResult};
 use gggv::Error;
 
 /// g-g-g-v diagrams by quasi-steady-state black-box simulation.
@@ -40,6 +40,9 @@ enum Command {
     Bench(BenchArgs),
     /// Write planner formats from the gggv.json of an earlier sweep.
     Export(ExportArgs),
+    /// Join the parts of a sharded sweep (`gggv sweep --shard I/N`) into DIR/gggv.csv and
+    /// DIR/gggv.json: the same bytes as the unsharded sweep.
+    Merge(MergeArgs),
 }
 
 /// Options shared by `sweep` and `run`.
@@ -125,6 +128,26 @@ struct SweepArgs {
     /// reference (the paper's 4-D array and flat CSV).
     #[arg(long, value_name = "FORMATS", value_delimiter = ',', value_parser = formats())]
     export: Vec<FormatArg>,
+    /// Run only the I-th of N deterministic parts of the grid (1-based; balanced by expected
+    /// cost; an adaptive sweep is split by whole (g̃, μ, v) slices) and write its partial
+    /// result DIR/gggv-part-I-of-N.json; `gggv merge` joins the N parts into the bytes of
+    /// the unsharded sweep.
+    #[arg(long, value_name = "I/N", value_parser = shard)]
+    shard: Option<sweep::Shard>,
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// Folders holding the parts' gggv-part-I-of-N.json files (all of a folder's are read),
+    /// or the part files themselves.
+    #[arg(required = true, value_name = "DIR")]
+    parts: Vec<PathBuf>,
+    /// Output directory (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Also write planner formats into DIR, as `gggv sweep --export` does.
+    #[arg(long, value_name = "FORMATS", value_delimiter = ',', value_parser = formats())]
+    export: Vec<FormatArg>,
 }
 
 #[derive(Args)]
@@ -201,6 +224,7 @@ fn main() -> ExitCode {
         Command::Run(a) => cmd_run(a),
         Command::Bench(a) => bench::run(a.json),
         Command::Export(a) => cmd_export(a),
+        Command::Merge(a) => cmd_merge(a),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -325,6 +349,11 @@ fn tolerance(text: &str) -> Result<f64, String> {
                   (leave the flag out for the plain a_x grid)"
             .into()),
     }
+}
+
+/// A shard `I/N` (see [`sweep::Shard`]).
+fn shard(text: &str) -> Result<sweep::Shard, String> {
+    text.parse().map_err(allowed)
 }
 
 /// A number of worker threads, >= 1.
@@ -461,11 +490,23 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
     }
     let formats = core_formats(&a.export);
     setup.validate().map_err(err)?;
+    if a.shard.is_some() && !formats.is_empty() {
+        return Err(
+            "--export needs the whole sweep, and --shard runs one part of it: merge \
+                    the parts with `gggv merge DIR... --out DIR --export FORMATS`"
+                .into(),
+        );
+    }
     warn_about_step(&setup, setup.grid.v.max, setup.grid.gz.max);
+    // A shard's part is checked (and its size known) before anything is written.
+    let part = match a.shard {
+        Some(s) => Part::Shard(s),
+        None => Part::Whole,
+    };
+    let job = Job::new(&setup, part).map_err(err)?;
     prepare_out(&a.common.out)?;
 
-    let total = setup.grid.values().map_err(err)?.len();
-    let bar = indicatif::ProgressBar::new(total as u64);
+    let bar = indicatif::ProgressBar::new(job.progress().total as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
             "{bar:40} {pos}/{len} runs  {elapsed} elapsed, ~{eta} left",
@@ -488,18 +529,57 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
     };
     let wall = Instant::now();
     let cpu0 = cpu::process_seconds();
-    let result = sweep::run(&setup, &hooks).map_err(err)?;
+    let job = sweep::run_job(job, &hooks).map_err(err)?;
     let cpu_s = cpu::process_seconds() - cpu0;
     bar.finish_and_clear();
 
-    write(&a.common.out, "gggv.csv", &export::to_csv(&result))?;
-    write(&a.common.out, "gggv.json", &export::to_json(&result))?;
+    let (summary, wrote) = match a.shard {
+        Some(shard) => {
+            let part = job.part_result().map_err(err)?;
+            let name = export::part_file_name(shard);
+            write(&a.common.out, &name, &export::part_to_json(&part))?;
+            (
+                Summary::of_runs(&part.runs),
+                format!("shard {shard}: {}", a.common.out.join(name).display()),
+            )
+        }
+        None => {
+            let result = job.sweep_result().map_err(err)?;
+            write_result(&result, &formats, &a.common.out)?;
+            (
+                Summary::of(&result),
+                a.common.out.join("gggv.csv").display().to_string(),
+            )
+        }
+    };
+    print_summary(
+        &summary,
+        &format!(
+            "wall {:.3} s, CPU {:.3} s; wrote {wrote}",
+            wall.elapsed().as_secs_f64(),
+            cpu_s
+        ),
+    );
+    Ok(())
+}
+
+/// Writes gggv.csv, gggv.json and the planner formats of a whole sweep into `dir`.
+fn write_result(
+    result: &SweepResult,
+    formats: &[export::Format],
+    dir: &Path,
+) -> Result<(), String> {
+    write(dir, "gggv.csv", &export::to_csv(result))?;
+    write(dir, "gggv.json", &export::to_json(result))?;
     if !formats.is_empty() {
-        export::write_exports(&result, &formats, &a.common.out).map_err(err)?;
+        export::write_exports(result, formats, dir).map_err(err)?;
     }
-    let s = Summary::of(&result);
+    Ok(())
+}
+
+fn print_summary(s: &Summary, tail: &str) {
     println!(
-        "{} runs: {} feasible ({} understeer, {} oversteer), {} infeasible, {} failed; {} steps; wall {:.3} s, CPU {:.3} s; wrote {}",
+        "{} runs: {} feasible ({} understeer, {} oversteer), {} infeasible, {} failed; {} steps; {tail}",
         s.runs,
         s.feasible(),
         s.understeer,
@@ -507,9 +587,59 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
         s.infeasible,
         s.failed,
         s.steps,
-        wall.elapsed().as_secs_f64(),
-        cpu_s,
-        a.common.out.join("gggv.csv").display()
+    );
+}
+
+/// The part files of `gggv merge`'s arguments: every gggv-part-*.json of a folder, or a file.
+fn part_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+    let mut files = Vec::new();
+    for path in paths {
+        if path.is_dir() {
+            let entries = std::fs::read_dir(path)
+                .map_err(|e| format!("cannot read the folder {}: {e}", path.display()))?;
+            let mut found: Vec<PathBuf> = entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| {
+                    p.file_name()
+                        .and_then(|n| n.to_str())
+                        .is_some_and(|n| n.starts_with("gggv-part-") && n.ends_with(".json"))
+                })
+                .collect();
+            if found.is_empty() {
+                return Err(format!(
+                    "{} holds no part files (gggv-part-I-of-N.json, as `gggv sweep --shard I/N \
+                     --out {}` writes them)",
+                    path.display(),
+                    path.display()
+                ));
+            }
+            found.sort();
+            files.extend(found);
+        } else {
+            files.push(path.clone());
+        }
+    }
+    Ok(files)
+}
+
+fn cmd_merge(a: MergeArgs) -> Result<(), String> {
+    let formats = core_formats(&a.export);
+    let mut parts = Vec::new();
+    for file in part_files(&a.parts)? {
+        let text = std::fs::read_to_string(&file)
+            .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+        parts.push(export::part_from_json(&text, &file.display().to_string()).map_err(err)?);
+    }
+    let n = parts.len();
+    let result = sweep::merge(parts).map_err(err)?;
+    prepare_out(&a.out)?;
+    write_result(&result, &formats, &a.out)?;
+    print_summary(
+        &Summary::of(&result),
+        &format!(
+            "merged {n} parts; wrote {}",
+            a.out.join("gggv.csv").display()
+        ),
     );
     Ok(())
 }

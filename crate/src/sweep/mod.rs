@@ -6,7 +6,7 @@
 //! # Adaptive a_x refinement
 //!
 //! With `grid.ax_adaptive_tol_mps2` = TOL > 0 the a_x values of the grid are a coarse start;
-//! after they ran, every (g̃, μ, v) slice is refined in rounds ([`Prepared::refine`]):
+//! after they ran, every (g̃, μ, v) slice is refined in rounds ([`Refinement`]):
 //!
 //! 1. **Ends.** Between the last infeasible and the first feasible a_x, and between the last
 //!    feasible and the next a_x above it, the midpoint is run, and the bracket halved again,
@@ -21,10 +21,14 @@
 //! every run, probes included ([`RunResult::adaptive`]), slice after slice in grid order and
 //! sorted by a_x within a slice ([`SweepResult::slice_ranges`]).
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::Arc;
+mod job;
+mod refine;
 
-use rayon::prelude::*;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
+
+pub use job::{drive, merge, Job, Part, PartResult, Progress, Shard, Task};
+pub use refine::Refinement;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -322,8 +326,8 @@ pub fn run_single(setup: &Setup, target: &Target) -> Result<(RunResult, TimeSeri
     Ok((result, ts))
 }
 
-/// A sweep ready to run: setup checked, grid expanded, model built. The browser runs it in
-/// batches (to post results and honour cancel between them); [`run`] runs it whole.
+/// A sweep ready to run: setup checked, grid expanded, model built. A [`Job`] hands out its
+/// runs; [`run`] runs it whole.
 #[derive(Clone, Debug)]
 pub struct Prepared {
     setup: Setup,
@@ -377,364 +381,37 @@ impl Prepared {
         self.model
             .run(&self.setup, &self.grid.target(index), record, cancel)
     }
-
-    /// Runs the grid indices in `range` in parallel on rayon's current pool; results in
-    /// index order.
-    pub fn run_range(&self, range: std::ops::Range<usize>, hooks: &Hooks) -> Vec<RunResult> {
-        let done = AtomicUsize::new(range.start);
-        let total = self.len();
-        let start = range.start;
-        let mut out: Vec<(usize, RunResult)> = self
-            .schedule(range)
-            .into_par_iter()
-            .with_max_len(1)
-            .map(|index| {
-                let result = self.run_one(index, None, hooks.cancel);
-                if let Some(f) = hooks.on_result {
-                    f(index, &result);
-                }
-                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                if let Some(f) = hooks.progress {
-                    f(n, total);
-                }
-                (index, result)
-            })
-            .collect();
-        // Back into grid order: every run is independent, so the order they ran in does not
-        // change a bit of the result.
-        out.sort_unstable_by_key(|&(i, _)| i);
-        debug_assert!(out.iter().enumerate().all(|(k, &(i, _))| i == start + k));
-        out.into_iter().map(|(_, r)| r).collect()
-    }
-
-    /// The indices of `range` in the order to start them: the runs expected to take longest
-    /// first (small |a_x| at high speed has the largest a_y and so the longest ramp), so the
-    /// last runs a thread picks up are short ones and the threads finish together. One run
-    /// per task (`with_max_len(1)`) lets rayon's work stealing balance the rest.
-    pub fn schedule(&self, range: std::ops::Range<usize>) -> Vec<usize> {
-        let mut order: Vec<usize> = range.collect();
-        order.sort_by(|&a, &b| {
-            let (ta, tb) = (self.grid.target(a), self.grid.target(b));
-            ta.ax_mps2
-                .abs()
-                .total_cmp(&tb.ax_mps2.abs())
-                .then(tb.v_mps.total_cmp(&ta.v_mps))
-                .then(a.cmp(&b))
-        });
-        order
-    }
-
-    /// The adaptive refinement of the module docs over the cube's results `runs` (in grid
-    /// order, as [`Prepared::run_range`] gives them), on rayon's current pool: every run,
-    /// probes included, slice after slice, sorted by a_x within a slice. Returns `runs` as they
-    /// are when the setup asks for no refinement. `hooks.on_result` gets the probes with
-    /// indices from the cube's size on, in the order they were started; `hooks.progress` a
-    /// total that grows with every round.
-    pub fn refine(&self, runs: Vec<RunResult>, hooks: &Hooks) -> Vec<RunResult> {
-        let mut refinement = match Refinement::new(self, runs) {
-            Ok(r) => r,
-            Err(runs) => return runs,
-        };
-        let mut next_index = self.len();
-        let cancelled = || hooks.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
-        loop {
-            let targets = refinement.round();
-            if targets.is_empty() || cancelled() {
-                break;
-            }
-            let results = self.run_probes(&targets, &mut next_index, hooks);
-            refinement.accept(results);
-        }
-        refinement.into_runs()
-    }
-
-    /// Runs one adaptive probe (a target off the cube), marked as such.
-    pub fn run_probe(
-        &self,
-        target: &Target,
-        record: Option<&mut TimeSeries>,
-        cancel: Option<&AtomicBool>,
-    ) -> RunResult {
-        let mut result = self.model.run(&self.setup, target, record, cancel);
-        result.adaptive = true;
-        result
-    }
-
-    /// Runs the probes in parallel; results in the order of `targets`.
-    fn run_probes(
-        &self,
-        targets: &[Target],
-        next_index: &mut usize,
-        hooks: &Hooks,
-    ) -> Vec<RunResult> {
-        let first = *next_index;
-        *next_index += targets.len();
-        let total = *next_index;
-        let done = AtomicUsize::new(first);
-        targets
-            .par_iter()
-            .enumerate()
-            .map(|(k, target)| {
-                let result = self.run_probe(target, None, hooks.cancel);
-                if let Some(f) = hooks.on_result {
-                    f(first + k, &result);
-                }
-                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                if let Some(f) = hooks.progress {
-                    f(n, total);
-                }
-                result
-            })
-            .collect()
-    }
-
-    /// Wraps all results (in grid order) into a [`SweepResult`].
-    pub fn finish(self, runs: Vec<RunResult>) -> SweepResult {
-        SweepResult {
-            setup: self.setup,
-            grid: self.grid,
-            runs,
-        }
-    }
 }
 
-/// The adaptive refinement of the module docs as a sequence of rounds, for a caller that
-/// runs the probes itself ([`Prepared::refine`] on rayon's pool, the page in batches): ask
-/// for a round's targets with [`Refinement::round`], run them in any order, hand the results
-/// back in the order of the targets with [`Refinement::accept`], repeat until a round is
-/// empty, then take every run with [`Refinement::into_runs`].
-#[derive(Clone, Debug)]
-pub struct Refinement {
-    tol: f64,
-    grid: GridValues,
-    /// Every slice's runs so far, sorted by a_x.
-    slices: Vec<Vec<RunResult>>,
-    stage: Stage,
-    /// The intervals whose midpoints are the targets of the round asked for.
-    asked: Vec<Interval>,
-}
-
-/// An a_x interval of one slice to probe at its midpoint.
-#[derive(Clone, Copy, Debug)]
-struct Interval {
-    slice: usize,
-    lo: f64,
-    hi: f64,
-    /// Chord refinement depth (0 for an end's bracket).
-    depth: usize,
-}
-
-impl Interval {
-    fn mid(&self) -> f64 {
-        0.5 * (self.lo + self.hi)
-    }
-}
-
-#[derive(Clone, Debug)]
-enum Stage {
-    /// Bisecting both ends; the number of rounds so far.
-    Ends(usize),
-    /// Chords: the intervals to split next.
-    Chords(Vec<Interval>),
-}
-
-impl Refinement {
-    /// Starts refining the cube's results `runs` (grid order); gives `runs` back when the
-    /// setup asks for no refinement or `runs` is not the whole cube.
-    pub fn new(
-        prepared: &Prepared,
-        runs: Vec<RunResult>,
-    ) -> std::result::Result<Self, Vec<RunResult>> {
-        let tol = prepared.setup.grid.ax_adaptive_tol_mps2;
-        if tol <= 0.0 || runs.len() != prepared.len() {
-            return Err(runs);
-        }
-        let n_ax = prepared.grid.ax.len();
-        Ok(Self {
-            tol,
-            grid: prepared.grid.clone(),
-            slices: runs.chunks(n_ax).map(|c| c.to_vec()).collect(),
-            stage: Stage::Ends(0),
-            asked: Vec::new(),
-        })
-    }
-
-    /// The targets of the next round; empty when the refinement is complete.
-    pub fn round(&mut self) -> Vec<Target> {
-        debug_assert!(self.asked.is_empty(), "accept the last round first");
-        if let Stage::Ends(done) = self.stage {
-            let ends = if done < ADAPTIVE_MAX_BISECTIONS {
-                self.end_probes()
-            } else {
-                Vec::new()
-            };
-            if !ends.is_empty() {
-                self.asked = ends;
-                return self.asked_targets();
-            }
-            self.stage = Stage::Chords(self.first_chords());
-        }
-        if let Stage::Chords(intervals) = &mut self.stage {
-            self.asked = std::mem::take(intervals);
-        }
-        self.asked_targets()
-    }
-
-    /// Takes the results of the last round, in the order of its targets.
-    pub fn accept(&mut self, results: Vec<RunResult>) {
-        assert_eq!(results.len(), self.asked.len(), "one result per target");
-        let asked = std::mem::take(&mut self.asked);
-        match &mut self.stage {
-            Stage::Ends(done) => {
-                *done += 1;
-                for (i, r) in asked.iter().zip(results) {
-                    insert_sorted(&mut self.slices[i.slice], r);
-                }
-            }
-            Stage::Chords(next) => {
-                for (
-                    &Interval {
-                        slice,
-                        lo,
-                        hi,
-                        depth,
-                    },
-                    r,
-                ) in asked.iter().zip(results)
-                {
-                    let mid = r.target.ax_mps2;
-                    let runs = &self.slices[slice];
-                    let at = |ax: f64| {
-                        runs.binary_search_by(|x| x.target.ax_mps2.total_cmp(&ax))
-                            .ok()
-                            .and_then(|i| envelope_point(&runs[i]))
-                    };
-                    let deviation = match (at(lo), envelope_point(&r), at(hi)) {
-                        (Some(a), Some(p), Some(b)) => Some(chord_distance(a, p, b)),
-                        _ => None,
-                    };
-                    insert_sorted(&mut self.slices[slice], r);
-                    if deviation.is_some_and(|d| d > self.tol) && depth < ADAPTIVE_MAX_DEPTH {
-                        let depth = depth + 1;
-                        next.push(Interval {
-                            slice,
-                            lo,
-                            hi: mid,
-                            depth,
-                        });
-                        next.push(Interval {
-                            slice,
-                            lo: mid,
-                            hi,
-                            depth,
-                        });
-                    }
-                }
-            }
-        }
-    }
-
-    /// Every run, probes included, slice after slice, sorted by a_x within a slice.
-    pub fn into_runs(self) -> Vec<RunResult> {
-        self.slices.concat()
-    }
-
-    /// 1. The brackets around both ends of every slice's feasible range that are still at
-    ///    least TOL wide.
-    fn end_probes(&self) -> Vec<Interval> {
-        let mut requests = Vec::new();
-        for (s, runs) in self.slices.iter().enumerate() {
-            let feasible = |r: &RunResult| r.status.is_feasible();
-            let (Some(first), Some(last)) = (
-                runs.iter().position(feasible),
-                runs.iter().rposition(feasible),
-            ) else {
-                continue;
-            };
-            let bracket = |below: usize| Interval {
-                slice: s,
-                lo: runs[below].target.ax_mps2,
-                hi: runs[below + 1].target.ax_mps2,
-                depth: 0,
-            };
-            if first > 0 {
-                requests.push(bracket(first - 1));
-            }
-            if last + 1 < runs.len() {
-                requests.push(bracket(last));
-            }
-        }
-        requests.retain(|i| i.hi - i.lo >= self.tol);
-        requests
-    }
-
-    /// 2. Every interval between two neighbouring envelope points, at depth 1.
-    fn first_chords(&self) -> Vec<Interval> {
-        let mut intervals = Vec::new();
-        for (s, runs) in self.slices.iter().enumerate() {
-            for w in runs.windows(2) {
-                if envelope_point(&w[0]).is_some() && envelope_point(&w[1]).is_some() {
-                    intervals.push(Interval {
-                        slice: s,
-                        lo: w[0].target.ax_mps2,
-                        hi: w[1].target.ax_mps2,
-                        depth: 1,
-                    });
-                }
-            }
-        }
-        intervals
-    }
-
-    /// The targets of `asked`: the a_x midpoint of each interval in its slice.
-    fn asked_targets(&self) -> Vec<Target> {
-        self.asked
-            .iter()
-            .map(|i| self.grid.slice_target(i.slice, i.mid()))
-            .collect()
-    }
-}
-
-/// The envelope point (|a_y,corr|, a_x) [m/s²] of a feasible run with a finite a_y.
-fn envelope_point(r: &RunResult) -> Option<(f64, f64)> {
-    r.ay_corr_mps2
-        .filter(|ay| r.status.is_feasible() && ay.is_finite())
-        .map(|ay| (ay.abs(), r.target.ax_mps2))
-}
-
-/// Distance of `p` from the straight line through `a` and `b` (points in the (a_y, a_x)
-/// plane) [m/s²].
-fn chord_distance(a: (f64, f64), p: (f64, f64), b: (f64, f64)) -> f64 {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let length = (dx * dx + dy * dy).sqrt();
-    ((dx * (p.1 - a.1) - dy * (p.0 - a.0)) / length).abs()
-}
-
-/// Inserts `r` into `runs` (sorted by a_x) at its a_x.
-fn insert_sorted(runs: &mut Vec<RunResult>, r: RunResult) {
-    let at = runs.partition_point(|x| x.target.ax_mps2 < r.target.ax_mps2);
-    runs.insert(at, r);
-}
-
-/// Runs the whole grid of `setup` (and its adaptive refinement when the setup asks for it).
+/// Runs the whole grid of `setup` (and its adaptive refinement when the setup asks for it)
+/// as one [`Job`] ([`run_job`]).
 pub fn run(setup: &Setup, hooks: &Hooks) -> Result<SweepResult> {
-    let prepared = Prepared::new(setup)?;
-    let all = || {
-        let runs = prepared.run_range(0..prepared.len(), hooks);
-        prepared.refine(runs, hooks)
-    };
-    let runs = match hooks.threads {
+    run_job(Job::new(setup, Part::Whole)?, hooks)?.sweep_result()
+}
+
+/// Runs one [`Part`] of the grid of `setup` (see [`run`]), for [`merge`].
+pub fn run_part(setup: &Setup, part: Part, hooks: &Hooks) -> Result<PartResult> {
+    run_job(Job::new(setup, part)?, hooks)?.part_result()
+}
+
+/// Runs a job to the end, [`drive`]n on rayon's pool (a pool of `hooks.threads` when given),
+/// and gives it back done.
+pub fn run_job(job: Job, hooks: &Hooks) -> Result<Job> {
+    let job = Mutex::new(job);
+    in_pool(hooks.threads, || drive(&job, hooks))?;
+    Ok(job.into_inner().unwrap_or_else(|e| e.into_inner()))
+}
+
+/// Runs `f` on a rayon pool of `threads` threads, or on the current pool.
+fn in_pool<T: Send>(threads: Option<usize>, f: impl FnOnce() -> Result<T> + Send) -> Result<T> {
+    match threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build()
             .map_err(|e| {
                 Error::invalid("threads", n, format!("cannot start the thread pool: {e}"))
             })?
-            .install(all),
-        None => all(),
-    };
-    if hooks.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-        return Err(Error::Cancelled);
+            .install(f),
+        None => f(),
     }
-    Ok(prepared.finish(runs))
 }
