@@ -143,21 +143,32 @@ pub fn to_json(result: &SweepResult) -> String {
 /// Reads back the result of a `gggv.json` (checking its format tag and version);
 /// `source_name` (the file, for instance) goes into the error message.
 pub fn from_json(text: &str, source_name: &str) -> Result<SweepResult> {
+    read_tagged(text, source_name, JSON_FORMAT, "a gggv result")
+}
+
+/// Reads a JSON document whose `format` is `format` and `version` is [`JSON_VERSION`]
+/// (`what` names the kind of document in the error message).
+fn read_tagged<T: serde::de::DeserializeOwned>(
+    text: &str,
+    source_name: &str,
+    format: &str,
+    what: &str,
+) -> Result<T> {
     let refuse = |message: String| Error::Config {
         source_name: source_name.to_string(),
         message,
     };
     let value: serde_json::Value =
         serde_json::from_str(text).map_err(|e| refuse(format!("invalid JSON: {e}")))?;
-    if value.get("format").and_then(|f| f.as_str()) != Some(JSON_FORMAT) {
+    if value.get("format").and_then(|f| f.as_str()) != Some(format) {
         return Err(refuse(format!(
-            "not a gggv result (expected \"format\": \"{JSON_FORMAT}\")"
+            "not {what} (expected \"format\": \"{format}\")"
         )));
     }
     let version = value.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
     if version != u64::from(JSON_VERSION) {
         return Err(refuse(format!(
-            "gggv.json version {version} is not supported (this gggv reads version {JSON_VERSION})"
+            "{format} version {version} is not supported (this gggv reads version {JSON_VERSION})"
         )));
     }
     serde_path_to_error::deserialize(value)
@@ -186,26 +197,7 @@ pub fn part_to_json(part: &PartResult) -> String {
 /// Reads a shard's partial result (checking its format tag and version); `source_name` (the
 /// file, for instance) goes into the error message.
 pub fn part_from_json(text: &str, source_name: &str) -> Result<PartResult> {
-    let refuse = |message: String| Error::Config {
-        source_name: source_name.to_string(),
-        message,
-    };
-    let value: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| refuse(format!("invalid JSON: {e}")))?;
-    if value.get("format").and_then(|f| f.as_str()) != Some(PART_FORMAT) {
-        return Err(refuse(format!(
-            "not a gggv shard result (expected \"format\": \"{PART_FORMAT}\", as `gggv sweep \
-             --shard I/N` writes it)"
-        )));
-    }
-    let version = value.get("version").and_then(|v| v.as_u64()).unwrap_or(0);
-    if version != u64::from(JSON_VERSION) {
-        return Err(refuse(format!(
-            "shard result version {version} is not supported (this gggv reads version {JSON_VERSION})"
-        )));
-    }
-    serde_path_to_error::deserialize(value)
-        .map_err(|e| refuse(format!("{}: {}", e.path(), e.inner())))
+    read_tagged(text, source_name, PART_FORMAT, "a gggv shard result")
 }
 
 #[cfg(test)]
