@@ -262,7 +262,7 @@ fn scan(setup: &Setup, t: &Target, delta_guess: f64) -> Scan {
 fn default_procedure_matches_a_held_steering_scan_at_oversteer_points() {
     let start = Instant::now();
     let setup = mf52();
-    let points = [(30.0, -9.0), (50.0, -5.0), (30.0, 7.0)];
+    let points = [(30.0, -9.0), (30.0, -5.0), (50.0, -5.0), (30.0, 7.0)];
     let rows: Vec<_> = std::thread::scope(|sc| {
         let handles: Vec<_> = points
             .iter()

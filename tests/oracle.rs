@@ -45,8 +45,9 @@ type V5 = SVector<f64, 5>;
 
 /// Integration step of the QSS runs [s].
 const DT_S: f64 = 0.004;
-/// The QSS result must be within this fraction of the oracle.
-const REL_TOL: f64 = 0.005;
+/// The QSS result must be within this fraction of the oracle (the fold of the final holds
+/// is within 0.05 % of it; the √-law fit alone, as the result, was up to 0.48 % above).
+const REL_TOL: f64 = 0.002;
 /// Smooth floor of the normal loads [N].
 const EPS_FZ_N: f64 = 50.0;
 /// Smooth floor of the combined-slip lateral share (1 − (F_x / μF_z)²).
@@ -595,7 +596,7 @@ fn understeer_limits_match_the_oracle() {
 /// The ramp alone runs past the fold (on 7862e50, before the stability search: 3.3–5.8 %
 /// above the oracle at every a_x, and +15–23 % at a ramp of 0.03 m/s³, because the car leaves
 /// the fold slowly and the yaw-error-rate test sees it only once it spins); the stability
-/// search's held-steering tests bring it within 0.5 %.
+/// search's held-steering tests bring it within 0.2 %.
 #[test]
 fn oversteer_limits_match_the_oracle() {
     compare(

@@ -339,9 +339,11 @@ pub(super) fn search<M: VehicleModel>(
         }
         let lo = steady.last().map(|p| p.0);
         found.bracket = (lo, hi_held.then_some(hi));
-        // The fold through the three steady holds nearest below the smallest δ the car left.
+        // The fold through the three steady holds nearest below the smallest δ the car left:
+        // the √-law places the next hold and tells when to stop; the result is the final
+        // holds' [`fold_fit`].
         let fit = if hi_held {
-            fold_fit(&steady_beta, left.min(delta_end.max(hi)))
+            sqrt_fold(&steady_beta, left.min(delta_end.max(hi)))
         } else {
             None
         };
@@ -410,7 +412,7 @@ pub(super) fn search<M: VehicleModel>(
     found
 }
 
-/// A fold fitted to steady holds: a cosβ = a_f − c·√(δ_f − δ), β = β_f − c_β·√(δ_f − δ).
+/// A fold fitted to steady holds ([`fold_fit`]): its δ, a_y cosβ and β.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct FoldFit {
     pub delta: f64,
@@ -418,10 +420,93 @@ pub(super) struct FoldFit {
     pub beta: f64,
 }
 
-/// The fold through the three steady holds (δ, a_y cosβ, β) nearest below the smallest
-/// not-steady δ `hi`: δ_f in [δ₃, hi] solves the ratio of the two changes of a, then a_f
-/// and β_f follow. `None` unless the three rise in a, as they do below a fold.
+/// The fold of the steady holds (δ, a_y cosβ, β) below the smallest not-steady δ `hi`.
+///
+/// Along the branch of steady states δ is a smooth function of a, with its maximum at the
+/// fold; so with four holds rising in a the fold is the maximum of the cubic δ(a) through
+/// them ([`cubic_fold`]). That cubic carries the branch's curvature; the √-law of three holds
+/// ([`sqrt_fold`]), which is only the fold's asymptote, overshoots by up to 0.5 % on the
+/// oracle's oversteering car where the cubic is within 0.1 % below. The √-law is the
+/// fallback for three holds, or where the cubic has no maximum between the last hold and `hi`.
 pub(super) fn fold_fit(steady: &[(f64, f64, f64)], hi: f64) -> Option<FoldFit> {
+    cubic_fold(steady, hi).or_else(|| sqrt_fold(steady, hi))
+}
+
+/// The maximum of the cubic δ(a) through the four steady holds nearest below `hi`, with β
+/// from the cubic β(a) through them; `None` unless the four rise in δ and a, and the
+/// maximum lies beyond the last hold, below `hi`, within one span of the holds in a.
+fn cubic_fold(steady: &[(f64, f64, f64)], hi: f64) -> Option<FoldFit> {
+    let below: Vec<_> = steady.iter().copied().filter(|p| p.0 < hi).collect();
+    let pts = below.get(below.len().checked_sub(4)?..)?;
+    if !pts.windows(2).all(|w| w[0].0 < w[1].0 && w[0].1 < w[1].1) {
+        return None;
+    }
+    // a in units of the holds' span from the last hold: x = (a − a₄)/(a₄ − a₁).
+    let (a_last, span) = (pts[3].1, pts[3].1 - pts[0].1);
+    let xs: Vec<f64> = pts.iter().map(|p| (p.1 - a_last) / span).collect();
+    let delta = cubic_through(&xs, &pts.iter().map(|p| p.0).collect::<Vec<_>>())?;
+    let beta = cubic_through(&xs, &pts.iter().map(|p| p.2).collect::<Vec<_>>())?;
+    // δ'(x) = c₁ + 2c₂x + 3c₃x² = 0 at the first maximum beyond x = 0.
+    let [_, c1, c2, c3] = delta;
+    let x = if c3.abs() < 1e-300 {
+        (c2 < 0.0).then(|| -c1 / (2.0 * c2))?
+    } else {
+        let disc = c2 * c2 - 3.0 * c1 * c3;
+        if disc < 0.0 {
+            return None;
+        }
+        // The root where δ'' = 2c₂ + 6c₃x < 0: x = (−c₂ − √disc)/(3c₃) for either sign of c₃.
+        (-c2 - disc.sqrt()) / (3.0 * c3)
+    };
+    let eval = |c: [f64; 4], x: f64| c[0] + x * (c[1] + x * (c[2] + x * c[3]));
+    let curvature = 2.0 * c2 + 6.0 * c3 * x;
+    let d_f = eval(delta, x);
+    if !(x > 0.0 && x <= 1.0 && curvature < 0.0 && d_f < hi && d_f > pts[3].0) {
+        return None;
+    }
+    let fit = FoldFit {
+        delta: d_f,
+        ay_vf: a_last + x * span,
+        beta: eval(beta, x),
+    };
+    (fit.ay_vf.is_finite() && fit.beta.is_finite()).then_some(fit)
+}
+
+/// The coefficients [c₀, c₁, c₂, c₃] of the cubic through four points (distinct x).
+fn cubic_through(x: &[f64], y: &[f64]) -> Option<[f64; 4]> {
+    // Newton's divided differences, then expanded into powers of x.
+    let mut d = [y[0], y[1], y[2], y[3]];
+    for k in 1..4 {
+        for i in (k..4).rev() {
+            let h = x[i] - x[i - k];
+            if h == 0.0 {
+                return None;
+            }
+            d[i] = (d[i] - d[i - 1]) / h;
+        }
+    }
+    // p(t) = d₀ + (t − x₀)(d₁ + (t − x₁)(d₂ + (t − x₂) d₃)), by Horner in the basis.
+    let mut c = [d[3], 0.0, 0.0, 0.0];
+    for k in (0..3).rev() {
+        // c ← c·(t − x_k) + d_k
+        let mut next = [0.0; 4];
+        for j in 0..4 {
+            if j + 1 < 4 {
+                next[j + 1] += c[j];
+            }
+            next[j] -= x[k] * c[j];
+        }
+        next[0] += d[k];
+        c = next;
+    }
+    c.iter().all(|v| v.is_finite()).then_some(c)
+}
+
+/// The fold through the three steady holds (δ, a_y cosβ, β) nearest below the smallest
+/// not-steady δ `hi` by the √-law a = a_f − c·√(δ_f − δ): δ_f in [δ₃, hi] solves the ratio
+/// of the two changes of a, then a_f and β_f follow. `None` unless the three rise in a, as
+/// they do below a fold.
+fn sqrt_fold(steady: &[(f64, f64, f64)], hi: f64) -> Option<FoldFit> {
     let below: Vec<_> = steady.iter().copied().filter(|p| p.0 < hi).collect();
     let [p1, p2, p3] = below.get(below.len().checked_sub(3)?..)? else {
         return None;
@@ -576,12 +661,36 @@ mod tests {
             .iter()
             .map(|&d| (d, law(d).0, law(d).1))
             .collect();
-        let f = fold_fit(&pts, 0.01681).unwrap();
+        let f = sqrt_fold(&pts, 0.01681).unwrap();
         assert!((f.delta - 0.0168).abs() < 1e-12, "{f:?}");
         assert!(
             (f.ay_vf - 7.3).abs() < 1e-9 && (f.beta + 0.03).abs() < 1e-10,
             "{f:?}"
         );
+    }
+
+    /// A branch δ(a) that is a cubic with its maximum at a = 7.3, δ = 0.0168: four holds
+    /// below it give back that maximum and β there exactly; three holds fall back to the
+    /// √-law.
+    #[test]
+    fn the_fold_fit_finds_the_maximum_of_a_cubic_branch() {
+        let delta = |a: f64| 0.0168 - 2e-4 * (7.3 - a).powi(2) - 3e-5 * (7.3 - a).powi(3);
+        let beta = |a: f64| -0.03 + 0.002 * (7.3 - a) + 1e-4 * (7.3 - a).powi(3);
+        let pts: Vec<_> = [6.1, 6.6, 6.9, 7.1]
+            .iter()
+            .map(|&a| (delta(a), a, beta(a)))
+            .collect();
+        let f = fold_fit(&pts, 0.01681).unwrap();
+        assert!(
+            (f.ay_vf - 7.3).abs() < 1e-9 && (f.delta - 0.0168).abs() < 1e-13,
+            "{f:?}"
+        );
+        assert!((f.beta + 0.03).abs() < 1e-12, "{f:?}");
+        // The car left below the cubic's maximum: the cubic is not the branch.
+        assert_eq!(cubic_fold(&pts, 0.01679), None);
+        assert_eq!(fold_fit(&pts[1..], 0.01681), sqrt_fold(&pts[1..], 0.01681));
+        let c = cubic_through(&[0.0, 1.0, 2.0, 3.0], &[1.0, 2.0, 9.0, 28.0]).unwrap();
+        assert_eq!(c, [1.0, 0.0, 0.0, 1.0]);
     }
 
     #[test]
