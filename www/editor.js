@@ -1,71 +1,32 @@
 // The parameter editor: every setting of the setup in labelled groups with units, the default
 // beside each changed value, errors shown at the field.
 
-/** Label and unit of every setting, by its key in the setup. */
-export const FIELDS = {
-  'validation.mass_kg': ['Mass m', 'kg'],
-  'validation.lf_m': ['CoG to front axle l_f', 'm'],
-  'validation.lr_m': ['CoG to rear axle l_r', 'm'],
-  'validation.wheel_radius_m': ['Rolling radius r', 'm'],
-  'validation.a_max_mps2': ['Force-circle radius a_max', 'm/s²'],
-  'validation.drag_mps2': ['Drag as deceleration d', 'm/s²'],
-  'grid.gz': ['Vertical acceleration g̃ (9.81 = flat)', 'm/s²'],
-  'grid.v': ['Speed v', 'm/s'],
-  'grid.ax': ['Longitudinal acceleration a_x', 'm/s²'],
-  'grid.insert_zero_ax': ['Insert a_x = 0 when missing', ''],
-  'grid.mu': ['Friction scale μ (several are overlaid)', '–'],
-  'grid.mu_axles': ['μ applies to', ''],
-  'grid.ax_adaptive_tol_mps2': ['Adaptive a_x refinement, tolerance', 'm/s²'],
-  'drive.rear_drive_share': ['Rear share of drive torque (cDiff)', '0–1'],
-  'drive.brake_front_share': ['Front share of brake torque (brake balance)', '0–1'],
-  'maneuver.procedure': ['Preset', ''],
-  'maneuver.dt_s': ['Integration step t_s', 's'],
-  'maneuver.wait_pid_s': ['PID starts after', 's'],
-  'maneuver.wait_ext_force_s': ['External force starts after', 's'],
-  'maneuver.ext_force_ramp_s': ['External force ramp, longest', 's'],
-  'maneuver.ext_force_ramp_rate_mps3': ['External force ramp rate (0 = fixed time)', 'm/s³'],
-  'maneuver.pid_kp': ['Speed PID k_p', 'N·m per m/s'],
-  'maneuver.pid_ki': ['Speed PID k_i', 'N·m per m'],
-  'maneuver.pid_kd': ['Speed PID k_d', 'N·m per m/s²'],
-  'maneuver.torque_min_nm': ['Torque limit, braking', 'N·m'],
-  'maneuver.torque_max_nm': ['Torque limit, drive', 'N·m'],
-  'maneuver.pid_feedforward': ['Feedforward of drag and external force', ''],
-  'maneuver.settle_v_tol_mps': ['Settled: |v − v_set| below', 'm/s'],
-  'maneuver.settle_ax_tol_mps2': ['Settled: |mean a_x| below', 'm/s²'],
-  'maneuver.settle_signal': ['Settle test measures a_x from', ''],
-  'maneuver.step_test_v_tol_mps': ['Gain test goes on while |v − v_set| below', 'm/s'],
-  'maneuver.step_test_ax_tol_mps2': ['Gain test goes on while |mean a_x| below', 'm/s²'],
-  'maneuver.mean_window_s': ['Moving-mean window', 's'],
-  'maneuver.step_delta_rad': ['Gain-test steering step Δδ', 'rad'],
-  'maneuver.step_rise_s': ['Gain-test rise time', 's'],
-  'maneuver.step_read_s': ['κ read after', 's'],
-  'maneuver.step_steady_ay_rate_mps3': ['κ read once a_y changes slower than', 'm/s³'],
-  'maneuver.step_hold_max_s': ['Longest wait for a steady a_y', 's'],
-  'maneuver.ramp_from_step': ['Ramp continues from the step angle', ''],
-  'maneuver.step_return_s': ['Reference: step test lasts at least', 's'],
-  'maneuver.step_return_ay_mps2': ['Reference: straight again below', 'm/s²'],
-  'maneuver.target_ay_rate_mps3': ['Target a_y ramp rate', 'm/s³'],
-  'maneuver.ramp_start_yaw_err_rate': ['Ramp starts when ė below', 'rad/s²'],
-  'maneuver.yaw_err_rate_detect': ['Instability: ė above', 'rad/s²'],
-  'maneuver.yaw_err_max': ['Instability: e above', 'rad/s'],
-  'maneuver.yaw_err_rate_stable': ['Stable sample: ė below', 'rad/s²'],
-  'maneuver.no_increase_s': ['Understeer peak: no rise for', 's'],
-  'maneuver.delta_max_rad': ['Steering limit', 'rad'],
-  'maneuver.speed_loss_mps': ['Speed lost: |v − v_set| above', 'm/s'],
-  'maneuver.t_max_s': ['Time limit per run', 's'],
-  'maneuver.diverged_accel_mps2': ['Diverged: |a_x| or |a_y| above', 'm/s²'],
-};
+/**
+ * Label and unit of every setting, by its key in the setup (`validation.mass_kg`,
+ * `maneuver.hold.max_s`), and the choices of the settings that are one: the core's table
+ * (`settingFields()` of the wasm API), filled by `loadFields` once the module is loaded.
+ */
+export const FIELDS = {};
+const OPTIONS = {};
+const GROUPS = new Map();
 
-const GROUPS = [
-  ['validation', 'Vehicle: force-constrained validation model'],
-  ['grid', 'Grid'],
-  ['drive', 'Torque split'],
-  ['maneuver', 'Advanced: manoeuvre'],
-];
+/** Takes the core's table of settings (the JSON of `settingFields()`). */
+export function loadFields(json) {
+  const { groups, fields } = JSON.parse(json);
+  for (const g of groups) GROUPS.set(g.key, g.title);
+  for (const f of fields) {
+    FIELDS[f.key] = [f.label, f.unit];
+    if (f.options.length) OPTIONS[f.key] = f.options;
+  }
+}
+
+/** The value at a dotted path of `o` (undefined where there is none). */
+const at = (o, path) => path.split('.').reduce((x, k) => x?.[k], o);
 
 const RANGE_PARTS = ['min', 'max', 'count'];
 
 const isRange = (v) => v && typeof v === 'object' && 'min' in v && 'max' in v && 'count' in v;
+const isTable = (v) => v && typeof v === 'object' && !Array.isArray(v) && !isRange(v);
 
 function el(tag, attrs = {}, ...children) {
   const e = document.createElement(tag);
@@ -98,16 +59,28 @@ export class Editor {
     this.parseErrors.clear();
     this.form.replaceChildren();
     for (const [group, title] of GROUPS) {
-      if (!(group in setup)) continue;
+      if (group.includes('.') || !(group in setup)) continue; // nested tables go inside theirs
       if (group === 'validation' && setup.model !== 'validation') continue;
       const box = group === 'maneuver' ? el('details', { class: 'group advanced' }, el('summary', {}, title)) : el('fieldset', { class: 'group' }, el('legend', {}, title));
-      for (const [key, value] of Object.entries(setup[group])) {
-        if (group === 'grid' && key === 'mu_axles' && setup.model === 'validation') continue; // one force circle
-        box.append(this.field(`${group}.${key}`, value, defaults[group]?.[key]));
-      }
+      this.fill(box, group, setup[group], defaults[group], setup.model);
       this.form.append(box);
     }
     this.refreshDefaults();
+  }
+
+  /** Adds a row per setting of the table `values` at `prefix` to `box`; a nested table as a box of its own. */
+  fill(box, prefix, values, defaults, model) {
+    for (const [key, value] of Object.entries(values)) {
+      const path = `${prefix}.${key}`;
+      if (path === 'grid.mu_axles' && model === 'validation') continue; // one force circle
+      if (isTable(value)) {
+        const inner = el('fieldset', { class: 'group nested' }, el('legend', {}, GROUPS.get(path) ?? path));
+        this.fill(inner, path, value, defaults?.[key], model);
+        box.append(inner);
+      } else {
+        box.append(this.field(path, value, defaults?.[key]));
+      }
+    }
   }
 
   field(path, value, def) {
@@ -116,15 +89,9 @@ export class Editor {
     const id = `f-${path}`;
     row.append(el('label', { for: isRange(value) ? `${id}.min` : id }, label, unit ? el('span', { class: 'unit' }, ` [${unit}]`) : null));
     const inputs = el('div', { class: 'inputs' });
-    if (path === 'maneuver.settle_signal') {
+    if (OPTIONS[path] && path !== 'maneuver.procedure') {
       const sel = el('select', { id });
-      for (const [v, t] of [['speed', 'the speed (Δv/Δt)'], ['model-ax', 'the model\u2019s a_x output']]) sel.append(el('option', { value: v }, t));
-      sel.value = value;
-      sel.addEventListener('change', () => this.set(path, sel.value));
-      inputs.append(sel);
-    } else if (path === 'grid.mu_axles') {
-      const sel = el('select', { id });
-      for (const [v, t] of [['both', 'all four tires'], ['front', 'the front tires'], ['rear', 'the rear tires']]) sel.append(el('option', { value: v }, t));
+      for (const o of OPTIONS[path]) sel.append(el('option', { value: o.value }, o.label));
       sel.value = value;
       sel.addEventListener('change', () => this.set(path, sel.value));
       inputs.append(sel);
@@ -146,8 +113,9 @@ export class Editor {
       input.addEventListener('input', apply);
       inputs.append(el('label', { class: 'switch' }, box, ' refine'), input);
     } else if (path === 'maneuver.procedure') {
+      // A preset: choosing one resets the manoeuvre settings to its values.
       const sel = el('select', { id });
-      for (const p of ['gggv', 'reference']) sel.append(el('option', { value: p }, p === 'gggv' ? 'gggv (accurate, fast)' : 'reference (paper\u2019s constants)'));
+      for (const o of OPTIONS[path] ?? []) sel.append(el('option', { value: o.value }, o.label));
       sel.value = value;
       sel.addEventListener('change', () => this.onProcedure(sel.value));
       inputs.append(sel);
@@ -201,9 +169,8 @@ export class Editor {
   /** Shows "default: …" beside every value that differs from the default. */
   refreshDefaults() {
     for (const row of this.form.querySelectorAll('.field')) {
-      const [group, key] = row.dataset.field.split('.');
-      const now = this.setup[group]?.[key];
-      const def = this.defaults[group]?.[key];
+      const now = at(this.setup, row.dataset.field);
+      const def = at(this.defaults, row.dataset.field);
       const same = JSON.stringify(now) === JSON.stringify(def);
       row.classList.toggle('changed', !same);
       const text = same || def === undefined ? '' : `default: ${isRange(def) ? `${def.min} : ${def.max} : ${def.count}` : def}`;

@@ -5,7 +5,7 @@
 // files once it is done; location.hash is always the share link of the current setup.
 
 import init, * as W from './pkg-st/gggv_web.js';
-import { Editor } from './editor.js';
+import { Editor, loadFields } from './editor.js';
 import { OcdEditor } from './ocd-editor.js';
 import { HOLD_NOTE, PHASES, STOP_REASONS, nearest, toData, wireDownloads } from './charts.js';
 
@@ -601,6 +601,7 @@ function showHolds(r) {
 
 async function main() {
   await init();
+  loadFields(W.settingFields());
   const layout = JSON.parse(W.recordLayout());
   STRIDE = layout.stride;
   F = layout.offsets;

@@ -290,6 +290,34 @@ test('bad input is shown at the field and nothing runs until it is fixed', async
   }
 });
 
+test('every setting has the core\'s words; the held-steering settings are a nested group with their own errors', async () => {
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    await page.click('details.advanced > summary');
+    const labels = await page.$$eval('#params .field > label', (ls) => ls.map((l) => l.textContent));
+    assert.ok(labels.length > 60, `${labels.length} settings`);
+    assert.deepEqual(labels.filter((t) => /^[a-z_]+\.[a-z_.]+/.test(t)), [], 'a label that is a raw key');
+    const options = (id) => page.$$eval(`[id="${id}"] option`, (o) => o.map((x) => x.value));
+    assert.deepEqual(await options('f-maneuver.scoring'), ['last-stable', 'reference']);
+    assert.deepEqual(await options('f-maneuver.settle_signal'), ['speed', 'model-ax']);
+    assert.deepEqual(await options('f-maneuver.procedure'), ['gggv', 'reference']);
+    const nested = page.locator('fieldset.nested', { has: page.locator('[data-field="maneuver.hold.max_s"]') });
+    assert.match(await nested.locator('legend').textContent(), /held-steering tests/);
+    assert.match(await page.textContent('[data-field="maneuver.hold.max_s"] label'), /Longest hold.*\[s\]/);
+    await page.fill('[id="f-maneuver.hold.max_s"]', '-1');
+    assert.match(await page.locator('[data-field="maneuver.hold.max_s"] .error').textContent(), /maneuver\.hold\.max_s = -1: must be a finite number > 0/);
+    assert.equal(await page.isDisabled('#run'), true);
+    await page.fill('[id="f-maneuver.hold.max_s"]', '20');
+    assert.equal(await page.isDisabled('#run'), false);
+    assert.equal(await page.textContent('[data-field="maneuver.hold.max_s"] .default'), 'default: 30');
+    await nested.screenshot({ path: path.join(shots, 'editor-holds.png') });
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
 test('a coarse step on the double-track model is warned about with the registry\'s limits', async () => {
   const b = await browser();
   try {

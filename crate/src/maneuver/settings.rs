@@ -62,7 +62,9 @@ impl std::str::FromStr for Procedure {
 }
 
 /// Which acceleration the settle test looks at.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, strum::VariantArray,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum SettleSignal {
     /// The change of the speed over the moving-mean window, Δv / Δt (gggv): the car's true
@@ -226,7 +228,9 @@ pub struct ManeuverSettings {
 }
 
 /// How the ramp's samples make the result.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, strum::VariantArray,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Scoring {
     /// gggv: the ramp stops when e > `yaw_err_max` or ė > `yaw_err_rate_detect`, and the

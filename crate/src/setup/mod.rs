@@ -5,6 +5,7 @@
 //! defaults of its model and procedure, so a file names only what it changes; unknown keys are
 //! errors. [`Setup::validate`] checks everything once, before any run starts.
 
+pub mod fields;
 mod grid;
 mod load;
 

@@ -76,6 +76,15 @@ pub fn models() -> String {
     serde_json::to_string(registry::MODELS).expect("serialises")
 }
 
+/// The words of every setting (`gggv::setup::fields`): `{groups: [{key, title}], fields:
+/// [{key, label, unit, options: [{value, label}]}]}` as JSON, for the editor's labels, units
+/// and choices.
+#[wasm_bindgen(js_name = settingFields)]
+pub fn setting_fields() -> String {
+    use gggv::setup::fields;
+    serde_json::json!({ "groups": fields::GROUPS, "fields": fields::FIELDS }).to_string()
+}
+
 #[derive(Serialize)]
 struct Checked {
     ok: bool,
