@@ -1,32 +1,21 @@
 // The parameter editor: every setting of the setup in labelled groups with units, the default
 // beside each changed value, errors shown at the field.
 
-/**
- * Label and unit of every setting, by its key in the setup (`validation.mass_kg`,
- * `maneuver.hold.max_s`), and the choices of the settings that are one: the core's table
- * (`settingFields()` of the wasm API), filled by `loadFields` once the module is loaded.
- */
+/** Label, unit and options of every setting by its key in the setup, and the groups: the
+ *  core's table (`editorFields()` of the wasm API), set once the module is loaded. */
 export const FIELDS = {};
-const OPTIONS = {};
-const GROUPS = new Map();
+const GROUPS = [];
 
-/** Takes the core's table of settings (the JSON of `settingFields()`). */
-export function loadFields(json) {
-  const { groups, fields } = JSON.parse(json);
-  for (const g of groups) GROUPS.set(g.key, g.title);
-  for (const f of fields) {
-    FIELDS[f.key] = [f.label, f.unit];
-    if (f.options.length) OPTIONS[f.key] = f.options;
-  }
+/** Takes the core's table (the JSON of `editorFields()`). */
+export function setFields(json) {
+  const t = JSON.parse(json);
+  Object.assign(FIELDS, t.fields);
+  GROUPS.splice(0, GROUPS.length, ...t.groups);
 }
-
-/** The value at a dotted path of `o` (undefined where there is none). */
-const at = (o, path) => path.split('.').reduce((x, k) => x?.[k], o);
 
 const RANGE_PARTS = ['min', 'max', 'count'];
 
 const isRange = (v) => v && typeof v === 'object' && 'min' in v && 'max' in v && 'count' in v;
-const isTable = (v) => v && typeof v === 'object' && !Array.isArray(v) && !isRange(v);
 
 function el(tag, attrs = {}, ...children) {
   const e = document.createElement(tag);
@@ -59,39 +48,40 @@ export class Editor {
     this.parseErrors.clear();
     this.form.replaceChildren();
     for (const [group, title] of GROUPS) {
-      if (group.includes('.') || !(group in setup)) continue; // nested tables go inside theirs
+      if (!(group in setup)) continue;
       if (group === 'validation' && setup.model !== 'validation') continue;
       const box = group === 'maneuver' ? el('details', { class: 'group advanced' }, el('summary', {}, title)) : el('fieldset', { class: 'group' }, el('legend', {}, title));
-      this.fill(box, group, setup[group], defaults[group], setup.model);
+      const add = (prefix, table) => {
+        for (const [key, value] of Object.entries(table)) {
+          const path = `${prefix}.${key}`;
+          if (path === 'grid.mu_axles' && setup.model === 'validation') continue; // one force circle
+          // A nested table (maneuver.hold): its settings one by one.
+          if (value && typeof value === 'object' && !isRange(value)) add(path, value);
+          else box.append(this.field(path, value));
+        }
+      };
+      add(group, setup[group]);
       this.form.append(box);
     }
     this.refreshDefaults();
   }
 
-  /** Adds a row per setting of the table `values` at `prefix` to `box`; a nested table as a box of its own. */
-  fill(box, prefix, values, defaults, model) {
-    for (const [key, value] of Object.entries(values)) {
-      const path = `${prefix}.${key}`;
-      if (path === 'grid.mu_axles' && model === 'validation') continue; // one force circle
-      if (isTable(value)) {
-        const inner = el('fieldset', { class: 'group nested' }, el('legend', {}, GROUPS.get(path) ?? path));
-        this.fill(inner, path, value, defaults?.[key], model);
-        box.append(inner);
-      } else {
-        box.append(this.field(path, value, defaults?.[key]));
-      }
-    }
-  }
-
-  field(path, value, def) {
-    const [label, unit] = FIELDS[path] ?? [path, ''];
+  field(path, value) {
+    const { label, unit, options } = FIELDS[path] ?? { label: path, unit: '', options: [] };
     const row = el('div', { class: 'field', 'data-field': path });
     const id = `f-${path}`;
     row.append(el('label', { for: isRange(value) ? `${id}.min` : id }, label, unit ? el('span', { class: 'unit' }, ` [${unit}]`) : null));
     const inputs = el('div', { class: 'inputs' });
-    if (OPTIONS[path] && path !== 'maneuver.procedure') {
+    if (path === 'maneuver.procedure') {
+      // Another preset replaces every manoeuvre setting (onProcedure).
       const sel = el('select', { id });
-      for (const o of OPTIONS[path]) sel.append(el('option', { value: o.value }, o.label));
+      for (const [v, t] of options) sel.append(el('option', { value: v }, t));
+      sel.value = value;
+      sel.addEventListener('change', () => this.onProcedure(sel.value));
+      inputs.append(sel);
+    } else if (options.length) {
+      const sel = el('select', { id });
+      for (const [v, t] of options) sel.append(el('option', { value: v }, t));
       sel.value = value;
       sel.addEventListener('change', () => this.set(path, sel.value));
       inputs.append(sel);
@@ -112,13 +102,6 @@ export class Editor {
       box.addEventListener('change', apply);
       input.addEventListener('input', apply);
       inputs.append(el('label', { class: 'switch' }, box, ' refine'), input);
-    } else if (path === 'maneuver.procedure') {
-      // A preset: choosing one resets the manoeuvre settings to its values.
-      const sel = el('select', { id });
-      for (const o of OPTIONS[path] ?? []) sel.append(el('option', { value: o.value }, o.label));
-      sel.value = value;
-      sel.addEventListener('change', () => this.onProcedure(sel.value));
-      inputs.append(sel);
     } else if (typeof value === 'boolean') {
       const box = el('input', { id, type: 'checkbox' });
       box.checked = value;
@@ -143,7 +126,7 @@ export class Editor {
     const text = input.value.trim();
     const x = Number(text);
     const ok = text !== '' && Number.isFinite(x) && (!integer || (Number.isInteger(x) && x >= 0));
-    const field = path.split('.').slice(0, 2).join('.');
+    const field = this.rowOf(path);
     if (!ok) {
       this.parseErrors.set(path, integer ? `'${text}' is not a whole number` : `'${text}' is not a number`);
     } else {
@@ -158,7 +141,12 @@ export class Editor {
     let o = this.setup;
     for (const k of keys.slice(0, -1)) o = o[k];
     o[keys.at(-1)] = value;
-    if (notify) this.changed(keys.slice(0, 2).join('.'));
+    if (notify) this.changed(this.rowOf(path));
+  }
+
+  /** The setting a path belongs to: itself, or the range it is a part of (`grid.v.min`). */
+  rowOf(path) {
+    return FIELDS[path] ? path : path.split('.').slice(0, -1).join('.');
   }
 
   changed() {
@@ -168,6 +156,7 @@ export class Editor {
 
   /** Shows "default: …" beside every value that differs from the default. */
   refreshDefaults() {
+    const at = (o, path) => path.split('.').reduce((x, k) => x?.[k], o);
     for (const row of this.form.querySelectorAll('.field')) {
       const now = at(this.setup, row.dataset.field);
       const def = at(this.defaults, row.dataset.field);

@@ -22,17 +22,14 @@ const GROUPS = [
   ['Drivetrain and steering actuator', (k) => k.startsWith('drivetrain.') || k.startsWith('steering_actuator.')],
 ];
 
-/** The unit an OCD key's suffix names. */
-function unit(key) {
-  const rules = [[/_kgpm2/, 'kg·m²'], [/_kgm2/, 'kg·m²'], [/_kgpm3/, 'kg/m³'], [/_kg/, 'kg'], [/_Nspm/, 'N·s/m'], [/_Npm/, 'N/m'], [/_radps/, 'rad/s'], [/_rad/, 'rad'], [/_mps/, 'm/s'], [/_m2/, 'm²'], [/_m(\.|$)/, 'm'], [/_s$/, 's'], [/T_PT1/, 's']];
-  for (const [re, u] of rules) if (re.test(key)) return u;
-  return '';
+/** How an OCD key reads, `{label, unit, wheel}`: the core's `ocdWords` (set by the page once
+ *  the wasm module is loaded), so the page keeps no table of units. */
+let words = () => ({ label: '', unit: '', wheel: null });
+export function setWords(fn) {
+  words = fn;
 }
-
-/** A readable label: the key without its common prefix. */
-function label(key) {
-  return key.replace('vehicle_dynamics_double_track.', '').replace(TIRE, 'tire: ').replace(/_/g, ' ');
-}
+const unit = (key) => words(key).unit;
+const label = (key) => words(key).label;
 
 function el(tag, attrs = {}, ...children) {
   const e = document.createElement(tag);
@@ -55,10 +52,12 @@ export class OcdEditor {
     this.parseErrors = new Map();
   }
 
-  /** `values`: the resolved parameters; `base`: the defaults; `set`: the overrides. */
-  render(values, base, set) {
+  /** `values`: the resolved parameters; `base`: the defaults (or a car file's own values,
+   *  `baseName` 'file'); `set`: the overrides. */
+  render(values, base, set, baseName = 'default') {
     this.values = values;
     this.base = base;
+    this.baseName = baseName;
     this.set = structuredClone(set);
     this.parseErrors.clear();
     this.container.replaceChildren();
@@ -167,13 +166,13 @@ export class OcdEditor {
       const key = row.dataset.key;
       const changed = storeKey(key) in this.set;
       row.classList.toggle('changed', changed);
-      row.querySelector('.default').textContent = changed ? `default: ${this.base[key]}` : '';
+      row.querySelector('.default').textContent = changed ? `${this.baseName}: ${this.base[key]}` : '';
     }
     for (const box of this.container.querySelectorAll('.table-editor')) {
       const [xKey, yKey] = box.dataset.fields.split(' ');
       const changed = xKey in this.set || yKey in this.set;
       box.classList.toggle('changed', changed);
-      box.querySelector('.default').textContent = changed ? `default: ${JSON.stringify(this.base[xKey])} → ${JSON.stringify(this.base[yKey])}` : '';
+      box.querySelector('.default').textContent = changed ? `${this.baseName}: ${JSON.stringify(this.base[xKey])} → ${JSON.stringify(this.base[yKey])}` : '';
     }
   }
 

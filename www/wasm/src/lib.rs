@@ -6,7 +6,10 @@
 //! encodes share links and draws the charts (plotters needs the DOM for text, so charts are
 //! never drawn in a worker).
 
+mod carfile;
 mod charts;
+mod compare;
+mod fields;
 mod records;
 
 use gggv::export;
@@ -20,7 +23,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use wasm_bindgen::prelude::*;
 
+pub use carfile::*;
 pub use charts::*;
+pub use compare::*;
+pub use fields::*;
 pub use records::{
     phase_names, record_layout, status_names, stop_reason_names, Field, RECORD_STRIDE,
 };
@@ -74,15 +80,6 @@ pub fn model_names() -> Vec<String> {
 #[wasm_bindgen]
 pub fn models() -> String {
     serde_json::to_string(registry::MODELS).expect("serialises")
-}
-
-/// The words of every setting (`gggv::setup::fields`): `{groups: [{key, title}], fields:
-/// [{key, label, unit, options: [{value, label}]}]}` as JSON, for the editor's labels, units
-/// and choices.
-#[wasm_bindgen(js_name = settingFields)]
-pub fn setting_fields() -> String {
-    use gggv::setup::fields;
-    serde_json::json!({ "groups": fields::GROUPS, "fields": fields::FIELDS }).to_string()
 }
 
 #[derive(Serialize)]
