@@ -76,6 +76,44 @@ impl Range {
         Ok(range)
     }
 
+    /// The range whose [`Range::values`] are exactly `values` (bit for bit): one value, or
+    /// evenly spaced values as `numpy.linspace(first, last, count)` gives them. `name` goes
+    /// into the error message.
+    pub fn from_values(name: &str, values: &[f64]) -> Result<Self> {
+        let text = || {
+            let items: Vec<String> = values.iter().map(f64::to_string).collect();
+            format!("[{}]", items.join(", "))
+        };
+        let (Some(&first), Some(&last)) = (values.first(), values.last()) else {
+            return Err(Error::invalid(
+                name,
+                text(),
+                "a list needs at least one value",
+            ));
+        };
+        let range = Self::new(first, last, values.len());
+        range.validate(name).map_err(|e| match e {
+            Error::InvalidParameter { name, allowed, .. } => Error::InvalidParameter {
+                name,
+                value: text(),
+                allowed,
+            },
+            other => other,
+        })?;
+        if range.values() != values {
+            return Err(Error::invalid(
+                name,
+                text(),
+                format!(
+                    "a list must be evenly spaced, exactly as numpy.linspace({first}, {last}, {}) \
+                     gives it (grids are min:max:count ranges); or give \"min:max:count\"",
+                    values.len()
+                ),
+            ));
+        }
+        Ok(range)
+    }
+
     /// Checks the range is finite, ordered and non-empty.
     pub fn validate(&self, name: &str) -> Result<()> {
         let text = format!("{}:{}:{}", self.min, self.max, self.count);
@@ -337,6 +375,38 @@ impl Grid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_range_from_its_values() {
+        assert_eq!(
+            Range::from_values("v", &[30.0, 40.0, 50.0]).unwrap(),
+            Range::new(30.0, 50.0, 3)
+        );
+        assert_eq!(
+            Range::from_values("v", &[9.81]).unwrap(),
+            Range::single(9.81)
+        );
+        let ax = Range::new(-30.0, 20.0, 50);
+        assert_eq!(Range::from_values("ax", &ax.values()).unwrap(), ax);
+        for (bad, says) in [
+            (&[][..], "invalid v = []: a list needs at least one value"),
+            (
+                &[30.0, 45.0, 50.0][..],
+                "invalid v = [30, 45, 50]: a list must be evenly spaced",
+            ),
+            (
+                &[50.0, 30.0][..],
+                "invalid v = [50, 30]: min must not be greater than max",
+            ),
+            (
+                &[f64::NAN][..],
+                "invalid v = [NaN]: min and max must be finite",
+            ),
+        ] {
+            let e = Range::from_values("v", bad).unwrap_err().to_string();
+            assert!(e.starts_with(says), "{e}");
+        }
+    }
 
     #[test]
     fn default_grid_has_306_runs() {

@@ -7,6 +7,7 @@
 
 mod grid;
 mod load;
+mod options;
 
 use serde::{Deserialize, Serialize};
 
@@ -16,6 +17,7 @@ use crate::model::{OcdParams, ValidationParams};
 use crate::registry::{self, Entry, Params, Schema};
 
 pub use grid::{Grid, GridValues, Range, MAX_RUNS};
+pub use options::{is_model_file, Options};
 
 pub use crate::registry::OCD_FILE;
 
