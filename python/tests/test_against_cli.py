@@ -82,14 +82,26 @@ def files_below(d: Path):
             if p.is_file() and p.name not in ("gggv.csv", "gggv.json")}
 
 
-def test_export_writes_the_clis_bytes(results, cli_sweep, tmp_path):
+def test_export_writes_the_clis_bytes(cli_sweep, tmp_path):
     formats = "tumrt,ggv-csv,mlts,reference"
-    cli_dir = cli_sweep(*SWEEPS["validation-default"][0], "--export", formats)
-    paths = results["validation-default"].export(tmp_path, formats.split(","))
-    ours, theirs = files_below(tmp_path), files_below(cli_dir)
-    assert len(ours) == len(paths) == 22
+    cli_dir = cli_sweep("--model", "validation", "--v", "30:60:4", "--export", formats)
+    result = gggv.sweep(gggv.Setup(model="validation", v="30:60:4"), progress=False)
+    paths = result.export(tmp_path / "exports", formats.split(","))
+    ours, theirs = files_below(tmp_path / "exports"), files_below(cli_dir)
+    assert len(ours) == len(paths) == 16 + 2 + 1 + 4  # tumrt, ggv-csv, mlts, reference
     assert ours == theirs
-    assert results["validation-default"].export_files("mlts") == {"mlts.csv": theirs["mlts.csv"]}
+    assert result.export_files("mlts") == {"mlts.csv": theirs["mlts.csv"]}
+
+
+def test_export_refuses_what_the_cli_refuses(results, cli, tmp_path):
+    cli_run = subprocess.run([str(cli), "sweep", "--model", "validation", "--export", "mlts",
+                              "--out", str(tmp_path / "cli")], capture_output=True, text=True)
+    assert cli_run.returncode == 2
+    with pytest.raises(ValueError) as e:
+        results["validation-default"].export(tmp_path / "py", ["mlts"])
+    assert cli_run.stderr.strip() == f"error: {e.value}"
+    assert "the mlts export needs at least 4 speeds" in str(e.value)
+    assert not (tmp_path / "py").exists()
 
 
 def test_a_setup_is_the_clis_setup(cli_sweep):
