@@ -4,7 +4,7 @@
    (``gggv sweep --model validation``, its printed in-process CPU of the sweep), alternating
    the two, median of each (target: ratio <= 1.05). The same for a 10x larger a_x grid,
    where the fixed costs matter less.
-2. Wall time of a study of 8 small MF52 setups (8 masses) on a Dask LocalCluster
+2. Wall time of a study of 8 small setups (8 masses; validation and MF52) on a Dask LocalCluster
    (n_workers=2, threads_per_worker=1) against the same study run locally, cluster start-up
    excluded (target: ratio <= 2).
 
@@ -48,12 +48,10 @@ def cpu_ratio(cli: Path, args, setup, repeat: int):
     return c, p, p / c
 
 
-def dask_ratio(n_setups: int = 8):
+def dask_ratio(base, key, n_setups: int = 8):
     import distributed
 
-    base = gggv.Setup(model="ocd-mf52", v="30:50:3", gz=9.81, ax="-10:10:5")
-    masses = {"vehicle_dynamics_double_track.mass_vehicle_kg":
-              [760 + 20 * i for i in range(n_setups)]}
+    masses = {key: [760 + 20 * i for i in range(n_setups)]}
     t0 = time.perf_counter()
     local = gggv.study(base, masses, progress=False)
     local_s = time.perf_counter() - t0
@@ -84,9 +82,17 @@ def main():
         c, p, r = cpu_ratio(a.cli, args, setup, a.repeat)
         print(f"sweep CPU, {name}: CLI {c:.4f} s, gggv.sweep {p:.4f} s, ratio {r:.3f} "
               f"(median of {a.repeat}, alternating)")
-    lo, da, r = dask_ratio()
-    print(f"study of 8 MF52 setups (15 runs each): local {lo:.3f} s, Dask LocalCluster(2x1) "
-          f"{da:.3f} s, ratio {r:.2f} (start-up excluded)")
+    for name, base, key in [
+        ("8 validation setups (default grid, 306 runs each)", gggv.Setup(model="validation"),
+         "validation.mass_kg"),
+        ("8 MF52 setups (v 30:50:3, a_x -10:10:5: 15 runs each)",
+         gggv.Setup(model="ocd-mf52", v="30:50:3", gz=9.81, ax="-10:10:5"),
+         "vehicle_dynamics_double_track.mass_vehicle_kg"),
+    ]:
+        lo, da, r = dask_ratio(base, key)
+        print(f"study of {name}, masses 760..900 kg: local {lo:.3f} s, Dask "
+              f"LocalCluster(2 workers x 1 thread) {da:.3f} s, ratio {r:.2f} "
+              "(start-up excluded)")
 
 
 if __name__ == "__main__":
