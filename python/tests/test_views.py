@@ -100,3 +100,13 @@ def test_study_adds_one_dim_per_key_in_order():
     np.testing.assert_array_equal(sel.ay_max.values.ravel(), one.ay_max)
     assert json.loads(ds.attrs["study"]) == {"validation.mass_kg": [800, 900],
                                              "maneuver.target_ay_rate_mps3": [1.0, 0.5, 2.0]}
+
+
+def test_progress_true_shows_a_tqdm_bar(capsys):
+    pytest.importorskip("tqdm")
+    setup = gggv.Setup(model="validation")
+    gggv.sweep(setup, progress=True)
+    err = capsys.readouterr().err
+    assert f"{len(setup)}/{len(setup)}" in err and "run" in err
+    gggv.sweep(setup, progress=False)
+    assert capsys.readouterr().err == ""
