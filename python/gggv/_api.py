@@ -32,6 +32,14 @@ def _check_threads(threads) -> Optional[int]:
     return int(threads)
 
 
+def _check_shards(shards) -> Optional[int]:
+    if shards is None:
+        return None
+    if isinstance(shards, bool) or not isinstance(shards, numbers.Integral) or shards < 1:
+        raise ValueError(f"invalid shards = {shards!r}: must be a whole number >= 1")
+    return int(shards)
+
+
 class _Bar:
     """Progress as (done, total) calls: tqdm where installed (tqdm.auto: notebooks too),
     a callable of the caller's, or nothing."""
@@ -83,22 +91,23 @@ class _Bar:
 
 
 def sweep(setup: _gggv.Setup, threads: Optional[int] = None, progress: ProgressArg = True,
-          client=None) -> Result:
+          client=None, shards: Optional[int] = None) -> Result:
     """Runs the sweep of `setup` and returns its :class:`Result`.
 
     Locally it runs on the core's thread pool (`threads` workers, default all cores) with
     the GIL released; `progress` shows a tqdm bar where tqdm is installed (or calls a
     callable with (done, total)); Ctrl-C cancels the runs and raises ``KeyboardInterrupt``
     within a second. With a ``dask.distributed.Client`` as `client` the sweep runs on its
-    cluster, one task per grid shard, each multithreaded in Rust; the result is the local
-    one bit for bit.
+    cluster, one task per grid shard (`shards`, default one per worker; as ``gggv sweep
+    --shard I/N``), each multithreaded in Rust, and the core merges the parts: the result is
+    the local one bit for bit.
     """
     _check_setup(setup)
     threads = _check_threads(threads)
     if client is not None:
         from . import _dask
 
-        return _dask.sweep(client, setup, threads, progress)
+        return _dask.sweep(client, setup, threads, progress, _check_shards(shards))
     with _Bar(progress, len(setup), f"gggv {setup.model}") as bar:
         core = _gggv.run_sweep(setup, threads, bar.callback)
     return Result(core)

@@ -16,6 +16,13 @@ def sweep_task(setup_json: str, threads: Optional[int]) -> str:
     return _gggv.run_sweep(setup, threads, None).to_json()
 
 
+def shard_task(setup_json: str, index: int, count: int, threads: Optional[int]) -> str:
+    """Shard `index` of `count` of a sweep on a worker (`gggv sweep --shard I/N`): the core's
+    JSON of its part result."""
+    setup = _gggv.Setup.from_json(setup_json)
+    return _gggv.run_shard(setup, index, count, threads)
+
+
 def _key(kind: str, payload: str, i: int) -> str:
     digest = hashlib.sha256(payload.encode()).hexdigest()[:16]
     return f"gggv-{kind}-{i}-{digest}"
@@ -56,6 +63,27 @@ def sweeps(client, setups: List[_gggv.Setup], threads, progress) -> List[Result]
     return [Result(_gggv.SweepResult.from_json(t, "a Dask task's result")) for t in texts]
 
 
-def sweep(client, setup: _gggv.Setup, threads, progress) -> Result:
-    """One sweep on the cluster."""
-    return sweeps(client, [setup], threads, progress)[0]
+def shard_count(client, setup: _gggv.Setup, shards: Optional[int]) -> int:
+    """How many shards: `shards`, or one per worker of the cluster; never more than the grid
+    has runs (a cube) or (g~, mu, v) slices (an adaptive sweep, sharded by whole slices)."""
+    limit = setup.slices if setup.adaptive else len(setup)
+    if shards is None:
+        workers = len(client.scheduler_info().get("workers", {})) or 1
+        return max(1, min(workers, limit))
+    return shards
+
+
+def sweep(client, setup: _gggv.Setup, threads, progress, shards=None) -> Result:
+    """One sweep on the cluster, one task per grid shard; the shards' parts are merged by
+    the core into the exact unsharded result."""
+    count = shard_count(client, setup, shards)
+    payload = setup.to_json()
+    futures = [
+        client.submit(shard_task, payload, i, count, threads, key=_key(f"shard-of-{count}", payload, i),
+                      pure=False)
+        for i in range(1, count + 1)
+    ]
+    n = len(setup)
+    runs_of = {f.key: n * (i + 1) // count - n * i // count for i, f in enumerate(futures)}
+    parts = _gather(client, futures, progress, len(setup), runs_of)
+    return Result(_gggv.merge_shards(parts))

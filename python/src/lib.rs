@@ -348,6 +348,12 @@ impl PySetup {
         grid_dict(py, &g)
     }
 
+    /// Number of (g̃, μ, v) slices of the grid.
+    #[getter]
+    fn slices(&self) -> PyResult<usize> {
+        Ok(self.inner.grid.values().map_err(py_err)?.slices())
+    }
+
     /// Number of runs of the grid (for an adaptive sweep: of the coarse start).
     fn __len__(&self) -> PyResult<usize> {
         Ok(self.inner.grid.values().map_err(py_err)?.len())
@@ -567,18 +573,18 @@ impl Done {
 /// How often the calling thread looks for Ctrl-C and reports progress while a sweep runs.
 const POLL: Duration = Duration::from_millis(100);
 
-/// Runs `setup`'s sweep on the core's thread pool (`threads` workers, default all cores)
-/// with the GIL released. The calling thread waits, calls `progress(done, total)` when the
-/// count moved, and checks for signals: a `KeyboardInterrupt` (Ctrl-C) cancels the sweep
-/// (the runs in flight stop at their next step) and is raised once the workers stopped.
-#[pyfunction]
-#[pyo3(signature = (setup, threads=None, progress=None))]
-fn run_sweep(
+/// Runs `work` (a sweep of the core, given its hooks) on its own thread with the GIL
+/// released, on the core's thread pool of `threads` workers (default all cores). The calling
+/// thread waits, calls `progress(done, total)` when the count moved, and checks for signals:
+/// a `KeyboardInterrupt` (Ctrl-C) cancels the sweep (the runs in flight stop at their next
+/// poll) and is raised once the workers stopped.
+fn with_signals<T: Send>(
     py: Python<'_>,
-    setup: &Bound<'_, PySetup>,
     threads: Option<usize>,
-    progress: Option<Bound<'_, PyAny>>,
-) -> PyResult<PySweepResult> {
+    total: usize,
+    progress: Option<&Bound<'_, PyAny>>,
+    work: impl FnOnce(&Hooks) -> gggv::Result<T> + Send,
+) -> PyResult<T> {
     if threads == Some(0) {
         return Err(py_err(gggv::Error::invalid(
             "threads",
@@ -586,12 +592,11 @@ fn run_sweep(
             "must be a whole number >= 1",
         )));
     }
-    let setup = setup.get().inner.clone();
     let cancel = AtomicBool::new(false);
     let done_runs = AtomicUsize::new(0);
-    let total_runs = AtomicUsize::new(setup.grid.values().map_err(py_err)?.len());
+    let total_runs = AtomicUsize::new(total);
     let done = Done::default();
-    let outcome = std::thread::scope(|s| -> PyResult<_> {
+    std::thread::scope(|s| -> PyResult<T> {
         let worker = s.spawn(|| {
             let report = |n: usize, total: usize| {
                 done_runs.fetch_max(n, Ordering::Relaxed);
@@ -603,9 +608,7 @@ fn run_sweep(
                 threads,
                 ..Hooks::default()
             };
-            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                sweep::run(&setup, &hooks)
-            }));
+            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(&hooks)));
             done.set();
             result
         });
@@ -618,7 +621,7 @@ fn run_sweep(
                     done_runs.load(Ordering::Relaxed),
                     total_runs.load(Ordering::Relaxed),
                 );
-                if let Some(f) = &progress {
+                if let Some(f) = progress {
                     if now != shown {
                         shown = now;
                         if let Err(e) = f.call1(now) {
@@ -647,9 +650,62 @@ fn run_sweep(
             Ok(Ok(result)) => result.map_err(py_err),
             _ => Err(PyRuntimeError::new_err("the sweep's thread panicked")),
         }
+    })
+}
+
+/// Runs `setup`'s sweep ([`sweep::run`]) as [`with_signals`] describes.
+#[pyfunction]
+#[pyo3(signature = (setup, threads=None, progress=None))]
+fn run_sweep(
+    py: Python<'_>,
+    setup: &Bound<'_, PySetup>,
+    threads: Option<usize>,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<PySweepResult> {
+    let setup = setup.get().inner.clone();
+    let total = setup.grid.values().map_err(py_err)?.len();
+    let result = with_signals(py, threads, total, progress.as_ref(), |hooks| {
+        sweep::run(&setup, hooks)
     })?;
     Ok(PySweepResult {
-        inner: Arc::new(outcome),
+        inner: Arc::new(result),
+    })
+}
+
+/// Runs shard `index` of `count` of `setup`'s sweep ([`sweep::run_part`], as `gggv sweep
+/// --shard I/N`) and returns its part result as the core's JSON ([`export::part_to_json`]).
+#[pyfunction]
+#[pyo3(signature = (setup, index, count, threads=None))]
+fn run_shard(
+    py: Python<'_>,
+    setup: &Bound<'_, PySetup>,
+    index: usize,
+    count: usize,
+    threads: Option<usize>,
+) -> PyResult<String> {
+    let setup = setup.get().inner.clone();
+    let shard = sweep::Shard::new(index, count).map_err(py_err)?;
+    let total = setup.grid.values().map_err(py_err)?.len();
+    let part = with_signals(py, threads, total, None, |hooks| {
+        sweep::run_part(&setup, sweep::Part::Shard(shard), hooks)
+    })?;
+    Ok(export::part_to_json(&part))
+}
+
+/// Joins the part results (the core's JSON of each shard) into the whole sweep's result
+/// ([`sweep::merge`]: the unsharded result exactly; refuses missing, doubled or foreign
+/// parts).
+#[pyfunction]
+fn merge_shards(parts: Vec<String>) -> PyResult<PySweepResult> {
+    let parts = parts
+        .iter()
+        .enumerate()
+        .map(|(i, text)| export::part_from_json(text, &format!("shard part {}", i + 1)))
+        .collect::<gggv::Result<Vec<_>>>()
+        .map_err(py_err)?;
+    let result = sweep::merge(parts).map_err(py_err)?;
+    Ok(PySweepResult {
+        inner: Arc::new(result),
     })
 }
 
@@ -759,6 +815,8 @@ fn _gggv(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySweepResult>()?;
     m.add_function(wrap_pyfunction!(run_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(run_single, m)?)?;
+    m.add_function(wrap_pyfunction!(run_shard, m)?)?;
+    m.add_function(wrap_pyfunction!(merge_shards, m)?)?;
     m.add_function(wrap_pyfunction!(models, m)?)?;
     m.add_function(wrap_pyfunction!(export_formats, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

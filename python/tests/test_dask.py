@@ -40,6 +40,37 @@ def test_validation_study_and_a_sweep_on_dask(client):
     r = gggv.sweep(base, client=client, progress=False)
     assert r == gggv.sweep(base, progress=False)
     assert r.to_xarray().identical(gggv.sweep(base, progress=False).to_xarray())
+
+
+@pytest.mark.parametrize("shards", [1, 2, 3, 7])
+def test_a_sweep_in_shards_on_dask_is_the_local_sweep(client, shards, tmp_path):
+    base = gggv.Setup(model="validation")
+    local = gggv.sweep(base, progress=False)
+    sharded = gggv.sweep(base, client=client, shards=shards, progress=False)
+    assert sharded == local
+    sharded.save(tmp_path / "dask")
+    local.save(tmp_path / "local")
+    for f in ("gggv.csv", "gggv.json"):
+        assert (tmp_path / "dask" / f).read_bytes() == (tmp_path / "local" / f).read_bytes()
+
+
+@pytest.mark.parametrize("shards", [1, 2, 3])
+def test_an_adaptive_sweep_in_shards_is_the_local_sweep(client, shards):
     adaptive = gggv.Setup(model="validation", v="30:50:3", gz=9.81, ax="-30:20:6", ax_adaptive=1)
-    assert gggv.sweep(adaptive, client=client, progress=False) == gggv.sweep(adaptive,
-                                                                             progress=False)
+    assert gggv.sweep(adaptive, client=client, shards=shards, progress=False) == gggv.sweep(
+        adaptive, progress=False)
+
+
+def test_shards_are_refused_as_the_cli_refuses_them(client):
+    adaptive = gggv.Setup(model="validation", v="30:50:3", gz=9.81, ax="-30:20:6", ax_adaptive=1)
+    with pytest.raises(ValueError, match="shard"):
+        gggv.sweep(adaptive, client=client, shards=4, progress=False)  # 3 slices
+    with pytest.raises(ValueError, match=r"^invalid shards = 0: must be a whole number >= 1"):
+        gggv.sweep(adaptive, client=client, shards=0, progress=False)
+    s = gggv.Setup(model="validation", v=40, gz=9.81, ax="-10:10:3")
+    parts = [gggv._gggv.run_shard(s, i, 3) for i in (1, 2, 3)]
+    assert gggv._gggv.merge_shards(parts) == gggv.sweep(s, progress=False).core
+    with pytest.raises(ValueError, match="missing"):
+        gggv._gggv.merge_shards(parts[:2])
+    with pytest.raises(ValueError, match="2/3"):
+        gggv._gggv.merge_shards(parts + parts[1:2])
