@@ -137,3 +137,18 @@ def test_run_has_the_clis_time_series(cli, tmp_path):
     # The CLI prints the limit in Rust's shortest round-trip form.
     line = next(ln for ln in out.splitlines() if "ay_max" in ln)
     assert float(line.split("=")[1].split()[0]) == ours.attrs["ay_max"]
+
+
+def test_shard_parts_are_the_clis_and_merge_with_it(cli, cli_sweep, tmp_path):
+    setup = gggv.Setup(model="validation")
+    parts = [gggv._gggv.run_shard(setup, i, 3) for i in (1, 2, 3)]
+    cli_part = cli_sweep("--model", "validation", "--shard", "2/3") / "gggv-part-2-of-3.json"
+    assert parts[1].encode() == cli_part.read_bytes()
+    # The CLI's merge of the package's parts is the unsharded sweep.
+    for i, text in enumerate(parts, 1):
+        (tmp_path / f"gggv-part-{i}-of-3.json").write_text(text)
+    subprocess.run([str(cli), "merge", str(tmp_path), "--out", str(tmp_path / "merged")],
+                   check=True, capture_output=True)
+    whole = cli_sweep("--model", "validation")
+    for f in ("gggv.csv", "gggv.json"):
+        assert (tmp_path / "merged" / f).read_bytes() == (whole / f).read_bytes()
