@@ -113,6 +113,25 @@ def test_a_setup_is_the_clis_setup(cli_sweep):
         assert gggv.Setup.load(cli_sweep(*args) / "gggv.json") == gggv.Setup(**kw)
 
 
+def test_a_model_file_is_read_as_the_cli_reads_it(cli_sweep):
+    import json
+
+    from conftest import REPO
+
+    car = REPO / "crate/data/ocd/OCD_Vehicle_WHEEL_TORQUE__PT1__DOUBLE_TRACK__MF52__RIDE_HEIGHT.json"
+    args = ("--model", str(car), "--v", "40", "--gz", "9.81", "--ax", "0",
+            "--set", "vehicle_dynamics_double_track.mass_vehicle_kg=850")
+    cli_dir = cli_sweep(*args)
+    setup = gggv.Setup(model=car, v=40, gz=9.81, ax=0,
+                       set={"vehicle_dynamics_double_track.mass_vehicle_kg": 850})
+    assert setup.model == "ocd-file"
+    assert json.loads(setup.to_json()) == json.loads((cli_dir / "gggv.json").read_text())["setup"]
+    result = gggv.sweep(setup, progress=False)
+    result_dir = cli_dir.parent / (cli_dir.name + "-py")
+    result.save(result_dir)
+    assert (result_dir / "gggv.csv").read_bytes() == (cli_dir / "gggv.csv").read_bytes()
+
+
 def test_a_result_reads_back_from_the_clis_json(results, cli_sweep):
     cli_dir = cli_sweep(*SWEEPS["mf52-small"][0])
     assert gggv.Result.load(cli_dir / "gggv.json") == results["mf52-small"]
