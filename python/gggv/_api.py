@@ -42,12 +42,13 @@ def _check_shards(shards) -> Optional[int]:
 
 class _Bar:
     """Progress as (done, total) calls: tqdm where installed (tqdm.auto: notebooks too),
-    a callable of the caller's, or nothing."""
+    a callable of the caller's, or nothing. A study's sweeps count on from each other."""
 
     def __init__(self, progress: ProgressArg, total: int, desc: str):
         self._bar = None
         self._call = None
-        self._offset = 0
+        self._offset = 0  # runs of the sweeps before this one
+        self._rest = 0  # coarse runs of the sweeps after this one
         if callable(progress):
             self._call = progress
         elif progress:
@@ -66,23 +67,19 @@ class _Bar:
             self._bar.close()
         return False
 
-    def next_part(self, runs: int):
-        """The following calls count from `runs` more on (a study's next setup)."""
-        self._offset += runs
+    def part(self, offset: int, rest: int):
+        """The next sweep of a study starts after `offset` runs; `rest` coarse runs follow."""
+        self._offset, self._rest = offset, rest
 
     def update(self, done: int, total: int):
+        # The core's total grows with an adaptive refinement's rounds.
         done += self._offset
+        total += self._offset + self._rest
         if self._call is not None:
-            self._call(done, max(total + self._offset, done))
+            self._call(done, total)
         if self._bar is not None:
-            if self._bar.total is None or done > self._bar.total:
-                self._bar.total = done
-            self._bar.n = done
-            self._bar.refresh()
-
-    def set_total(self, total: int):
-        if self._bar is not None and total > (self._bar.total or 0):
             self._bar.total = total
+            self._bar.n = done
             self._bar.refresh()
 
     @property
@@ -214,10 +211,13 @@ def study(setup: _gggv.Setup, params: Mapping[str, Sequence], client=None,
         results = _dask.sweeps(client, setups, threads, progress)
     else:
         results = []
-        with _Bar(progress, sum(len(s) for s in setups), f"gggv study {setup.model}") as bar:
-            for s in setups:
+        sizes = [len(s) for s in setups]
+        with _Bar(progress, sum(sizes), f"gggv study {setup.model}") as bar:
+            done = 0
+            for k, s in enumerate(setups):
+                bar.part(done, sum(sizes[k + 1:]))
                 results.append(Result(_gggv.run_sweep(s, threads, bar.callback)))
-                bar.next_part(len(results[-1]))
+                done += len(results[-1])
     return _combine(xr, setup, keys, values, combos, results)
 
 

@@ -110,3 +110,13 @@ def test_progress_true_shows_a_tqdm_bar(capsys):
     assert f"{len(setup)}/{len(setup)}" in err and "run" in err
     gggv.sweep(setup, progress=False)
     assert capsys.readouterr().err == ""
+
+
+def test_a_studys_progress_counts_over_all_its_sweeps():
+    calls = []
+    base = gggv.Setup(model="validation", v="30:40:2", gz=9.81, ax="-10:10:3")
+    gggv.study(base, {"validation.mass_kg": [800, 900, 1000]},
+               progress=lambda done, total: calls.append((done, total)))
+    assert calls[-1] == (3 * len(base), 3 * len(base))
+    assert all(t == 3 * len(base) for _, t in calls)
+    assert [d for d, _ in calls] == sorted(d for d, _ in calls)
