@@ -13,9 +13,9 @@ use clap::builder::{EnumValueParser, PossibleValue, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use gggv::export::{self, Summary};
 use gggv::maneuver::{LimitMethod, Procedure, RunResult, Target, TimeSeries, Verdict};
-use gggv::model::{FrictionAxles, OcdParams};
+use gggv::model::FrictionAxles;
 use gggv::registry;
-use gggv::setup::{Range, Setup, OCD_FILE};
+use gggv::setup::{Options, Range, Setup};
 use gggv::sweep::{self, Hooks, Job, Part, SweepResult};
 use gggv::Error;
 
@@ -260,55 +260,28 @@ fn dt_help() -> String {
 }
 
 /// Builds the setup from --config, --model, --procedure, --dt and --set.
-fn load_setup(c: &Common) -> Result<Setup, String> {
-    let procedure = c.procedure.map(Procedure::from);
-    if let Some(m) = &c.model {
-        if !(m.ends_with(".json") || m.contains('/')) {
-            registry::find(m).map_err(err)?;
-        }
-    }
-    let (text, source) = match &c.config {
-        Some(path) => (
+/// The options shared by `sweep` and `run`, for [`Setup::from_options`] (the one place the
+/// flags are applied, in their order, for the CLI and the Python package).
+fn options(c: &Common) -> Result<Options, String> {
+    let config = match &c.config {
+        Some(path) => Some((
             std::fs::read_to_string(path)
                 .map_err(|e| format!("cannot read --config {}: {e}", path.display()))?,
             path.display().to_string(),
-        ),
-        None => ("{}".to_string(), "the defaults".to_string()),
+        )),
+        None => None,
     };
-    // A model given as a file: an OCD parameter set, kept whole in the setup.
-    let file_params = match c.model.as_deref() {
-        Some(m) if m.ends_with(".json") || m.contains('/') => {
-            let text =
-                std::fs::read_to_string(m).map_err(|e| format!("cannot read --model {m}: {e}"))?;
-            Some(OcdParams::from_json_str(&text, m).map_err(err)?)
-        }
-        _ => None,
-    };
-    let model_name = if file_params.is_some() {
-        Some(OCD_FILE)
-    } else {
-        c.model.as_deref()
-    };
-    let mut setup = Setup::from_text(&text, &source, model_name, procedure).map_err(err)?;
-    if let Some(p) = file_params {
-        setup.ocd.set = p.to_json_map().into_iter().collect();
-    }
-    if let Some(x) = c.cdiff {
-        setup.drive.rear_drive_share = x;
-    }
-    if let Some(x) = c.brake_balance {
-        setup.drive.brake_front_share = x;
-    }
-    if let Some(dt) = c.dt {
-        setup.maneuver.dt_s = dt;
-    }
-    if let Some(axles) = c.mu_axles {
-        setup.grid.mu_axles = axles.into();
-    }
-    if !c.sets.is_empty() {
-        setup = setup.with_overrides(&c.sets).map_err(err)?;
-    }
-    Ok(setup)
+    Ok(Options {
+        model: c.model.clone(),
+        config,
+        procedure: c.procedure.map(Procedure::from),
+        dt_s: c.dt,
+        rear_drive_share: c.cdiff,
+        brake_front_share: c.brake_balance,
+        mu_axles: c.mu_axles.map(FrictionAxles::from),
+        sets: c.sets.clone(),
+        ..Options::default()
+    })
 }
 
 // The value parsers: each error names what is allowed; clap adds the flag and the value
@@ -471,25 +444,17 @@ fn write(dir: &Path, name: &str, contents: &str) -> Result<(), String> {
 }
 
 fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
-    let mut setup = load_setup(&a.common)?;
-    for (range, slot) in [
-        (a.v, &mut setup.grid.v),
-        (a.gz, &mut setup.grid.gz),
-        (a.ax, &mut setup.grid.ax),
-        (a.mu, &mut setup.grid.mu),
-    ] {
-        if let Some(range) = range {
-            *slot = range;
-        }
-    }
-    if let Some(tol) = a.ax_adaptive {
-        setup.grid.ax_adaptive_tol_mps2 = tol;
-    }
-    if a.no_insert_zero {
-        setup.grid.insert_zero_ax = false;
-    }
+    let setup = Setup::from_options(&Options {
+        v: a.v,
+        gz: a.gz,
+        ax: a.ax,
+        mu: a.mu,
+        ax_adaptive_tol_mps2: a.ax_adaptive,
+        insert_zero_ax: a.no_insert_zero.then_some(false),
+        ..options(&a.common)?
+    })
+    .map_err(err)?;
     let formats = core_formats(&a.export);
-    setup.validate().map_err(err)?;
     if a.shard.is_some() && !formats.is_empty() {
         return Err(
             "--export needs the whole sweep, and --shard runs one part of it: merge \
@@ -677,7 +642,7 @@ fn warn_about_step(setup: &Setup, v_max: f64, gz_max: f64) {
 }
 
 fn cmd_run(a: RunArgs) -> Result<(), String> {
-    let setup = load_setup(&a.common)?;
+    let setup = Setup::from_options(&options(&a.common)?).map_err(err)?;
     let target = Target {
         gz_mps2: a.gz,
         mu: a.mu,
