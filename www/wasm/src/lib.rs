@@ -16,7 +16,6 @@ use gggv::export;
 use gggv::maneuver::Procedure;
 use gggv::registry;
 use gggv::setup::Setup;
-use gggv::share::{self, View};
 use gggv::sweep::{Job, Part, Prepared};
 use serde::Serialize;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -121,22 +120,6 @@ pub fn check_setup(json: &str) -> String {
         },
     };
     serde_json::to_string(&checked).expect("serialises")
-}
-
-/// The share-link fragment (without `#`) of a setup and view (both JSON).
-#[wasm_bindgen(js_name = encodeShare)]
-pub fn encode_share(setup_json: &str, view_json: &str) -> Result<String, JsError> {
-    let setup = parse_setup(setup_json).map_err(js_error)?;
-    let view: View = serde_json::from_str(view_json).map_err(js_error)?;
-    share::encode(&setup, &view).map_err(js_error)
-}
-
-/// Reads a share-link fragment; returns `{"setup": …, "view": …}` as JSON, or throws an
-/// error saying what was wrong with the link.
-#[wasm_bindgen(js_name = decodeShare)]
-pub fn decode_share(fragment: &str) -> Result<String, JsError> {
-    let (setup, view) = share::decode(fragment).map_err(js_error)?;
-    Ok(serde_json::json!({ "setup": setup, "view": view }).to_string())
 }
 
 /// A sweep in progress, glue over the core's [`Job`]: run batch by batch (`runBatch`, any
