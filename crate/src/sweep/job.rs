@@ -423,6 +423,10 @@ impl Job {
 
     /// The finished part as a [`PartResult`], for [`merge`].
     pub fn part_result(&self) -> Result<PartResult> {
+        self.part_result_of(self.runs()?.to_vec())
+    }
+
+    fn part_result_of(&self, runs: Vec<RunResult>) -> Result<PartResult> {
         let shard = match self.part {
             Part::Whole => Shard::WHOLE,
             Part::Shard(s) => s,
@@ -438,12 +442,16 @@ impl Job {
             generator: generator(),
             setup: self.prepared.setup().clone(),
             shard,
-            runs: self.runs()?.to_vec(),
+            runs,
         })
     }
 
     /// The finished whole sweep.
     pub fn sweep_result(&self) -> Result<SweepResult> {
+        self.sweep_result_of(self.runs()?.to_vec())
+    }
+
+    fn sweep_result_of(&self, runs: Vec<RunResult>) -> Result<SweepResult> {
         if self.part != Part::Whole {
             return Err(Error::invalid(
                 "part",
@@ -451,12 +459,35 @@ impl Job {
                 "the whole sweep's result needs the whole grid: merge the parts' results",
             ));
         }
-        let runs = self.runs()?.to_vec();
         Ok(SweepResult {
             setup: self.prepared.setup().clone(),
             grid: self.prepared.grid().clone(),
             runs,
         })
+    }
+
+    /// The finished part as a [`PartResult`], without copying its runs.
+    pub fn into_part_result(mut self) -> Result<PartResult> {
+        let runs = self.take_runs()?;
+        Ok(PartResult {
+            runs,
+            ..self.part_result_of(Vec::new())?
+        })
+    }
+
+    /// The finished whole sweep, without copying its runs.
+    pub fn into_sweep_result(mut self) -> Result<SweepResult> {
+        let runs = self.take_runs()?;
+        Ok(SweepResult {
+            runs,
+            ..self.sweep_result_of(Vec::new())?
+        })
+    }
+
+    /// Moves the finished runs out (checked as [`Job::runs`] checks them).
+    fn take_runs(&mut self) -> Result<Vec<RunResult>> {
+        self.runs()?;
+        Ok(self.complete.take().unwrap_or_default())
     }
 
     /// Once every result of the round is in: the next refinement round, or complete.
@@ -773,6 +804,11 @@ mod tests {
                     rounds = job.progress().rounds;
                 }
                 assert_eq!(job.sweep_result().unwrap(), whole, "batch {batch}");
+                assert_eq!(job.clone().into_sweep_result().unwrap(), whole);
+                assert_eq!(
+                    job.clone().into_part_result().unwrap(),
+                    job.part_result().unwrap()
+                );
                 assert_eq!(job.progress().done, job.progress().total);
                 assert_eq!(rounds > 0, s.grid.ax_adaptive_tol_mps2 > 0.0);
             }

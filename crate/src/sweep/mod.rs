@@ -386,12 +386,12 @@ impl Prepared {
 /// Runs the whole grid of `setup` (and its adaptive refinement when the setup asks for it)
 /// as one [`Job`] ([`run_job`]).
 pub fn run(setup: &Setup, hooks: &Hooks) -> Result<SweepResult> {
-    run_job(Job::new(setup, Part::Whole)?, hooks)?.sweep_result()
+    run_job(Job::new(setup, Part::Whole)?, hooks)?.into_sweep_result()
 }
 
 /// Runs one [`Part`] of the grid of `setup` (see [`run`]), for [`merge`].
 pub fn run_part(setup: &Setup, part: Part, hooks: &Hooks) -> Result<PartResult> {
-    run_job(Job::new(setup, part)?, hooks)?.part_result()
+    run_job(Job::new(setup, part)?, hooks)?.into_part_result()
 }
 
 /// Runs a job to the end, [`drive`]n on rayon's pool (a pool of `hooks.threads` when given),

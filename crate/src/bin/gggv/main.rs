@@ -500,7 +500,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
 
     let (summary, wrote) = match a.shard {
         Some(shard) => {
-            let part = job.part_result().map_err(err)?;
+            let part = job.into_part_result().map_err(err)?;
             let name = export::part_file_name(shard);
             write(&a.common.out, &name, &export::part_to_json(&part))?;
             (
@@ -509,7 +509,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), String> {
             )
         }
         None => {
-            let result = job.sweep_result().map_err(err)?;
+            let result = job.into_sweep_result().map_err(err)?;
             write_result(&result, &formats, &a.common.out)?;
             (
                 Summary::of(&result),
