@@ -5,6 +5,7 @@
 //! defaults of its model and procedure, so a file names only what it changes; unknown keys are
 //! errors. [`Setup::validate`] checks everything once, before any run starts.
 
+mod diff;
 pub mod fields;
 mod grid;
 mod load;
@@ -17,6 +18,7 @@ use crate::maneuver::{DriveSettings, ManeuverSettings, Procedure};
 use crate::model::{OcdParams, ValidationParams};
 use crate::registry::{self, Entry, Params, Schema};
 
+pub use diff::{differences, Difference};
 pub use grid::{Grid, GridValues, Range, MAX_RUNS};
 pub use options::{is_model_file, Options};
 

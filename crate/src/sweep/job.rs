@@ -744,32 +744,15 @@ pub fn merge(parts: Vec<PartResult>) -> Result<SweepResult> {
     Ok(result)
 }
 
-/// The first setting in which two setups differ, by its key in gggv.json's "setup".
+/// The first setting in which two setups differ, by its key ([`crate::setup::differences`]).
 fn setup_difference(a: &Setup, b: &Setup) -> String {
-    fn walk(path: &str, a: &serde_json::Value, b: &serde_json::Value) -> Option<String> {
-        use serde_json::Value::Object;
-        match (a, b) {
-            (Object(x), Object(y)) => {
-                let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
-                keys.into_iter().find_map(|k| {
-                    let null = serde_json::Value::Null;
-                    let p = if path.is_empty() {
-                        k.clone()
-                    } else {
-                        format!("{path}.{k}")
-                    };
-                    walk(&p, x.get(k).unwrap_or(&null), y.get(k).unwrap_or(&null))
-                })
-            }
-            _ if a == b => None,
-            _ => Some(format!("{path}: {a} vs {b}")),
-        }
+    match crate::setup::differences(a, b) {
+        Ok(d) => d.first().map_or_else(
+            || "a difference below JSON's precision".into(),
+            |d| format!("{}: {} vs {}", d.key, d.a, d.b),
+        ),
+        Err(e) => e.to_string(),
     }
-    let (a, b) = (
-        serde_json::to_value(a).expect("a setup serialises"),
-        serde_json::to_value(b).expect("a setup serialises"),
-    );
-    walk("", &a, &b).unwrap_or_else(|| "a difference below JSON's precision".into())
 }
 
 #[cfg(test)]
