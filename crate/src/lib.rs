@@ -36,5 +36,6 @@ pub mod registry;
 pub mod setup;
 pub mod share;
 pub mod sweep;
+pub mod verify;
 
 pub use error::{Error, Result};

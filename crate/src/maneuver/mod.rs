@@ -18,10 +18,17 @@
 //! model ([`plant::Plant`]) and hands each sample to the current phase. A run keeps no state
 //! outside this function, so runs never influence each other.
 
+mod drive;
 mod filters;
+mod fold;
+mod gain;
+mod held;
+mod hold;
 mod phases;
 mod pid;
 mod plant;
+mod ramp;
+mod result;
 mod search;
 mod settings;
 mod steady;
@@ -31,17 +38,18 @@ use std::sync::atomic::AtomicBool;
 use serde::{Deserialize, Serialize};
 
 pub use filters::MovingMean;
+pub use held::{held_steering, Held, HeldSpec};
+pub use hold::{HoldTest, Verdict};
 pub use pid::SpeedPid;
-pub use search::{HoldTest, Verdict};
 pub use settings::{
     DriveSettings, HoldSettings, ManeuverSettings, Procedure, Scoring, SettleSignal,
 };
 
 use crate::model::VehicleModel;
 pub use crate::model::G_MPS2;
-use crate::num::max0;
-use phases::{Counts, GainStep, GainTest, LimitSample, Ramp, RampEnd, Signals};
-use plant::{Plant, Recorder};
+use drive::{drive, Ctx};
+use phases::Sequence;
+use plant::{Plant, Recorder, Work};
 
 /// One point of the grid: what the run emulates.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -85,10 +93,11 @@ pub enum Status {
     Understeer,
     /// The ramp ended at open-loop instability (rear-axle saturation).
     Oversteer,
-    /// The car never settled at the target v and a_x, or lost its speed: no ramp.
+    /// The car cannot hold the target v and a_x at all (its `stop_reason` says why: wheels
+    /// lock or spin, the speed is lost, straight running is unstable): no ramp.
     Infeasible,
-    /// Settled, but κ could not be measured, values became non-finite, or the ramp had not
-    /// ended at the time limit.
+    /// Our driver could not finish the run: κ ≤ 0, the simulation diverged, the speed
+    /// controller oscillated, or the time limit was reached.
     Failed,
 }
 
@@ -145,6 +154,19 @@ pub enum StopReason {
     Cancelled,
     /// The stability search found no steering angle the car holds steadily.
     NoSteadyState,
+    /// Beyond the braking limit: braked wheels lock (slip below −0.5 for 0.2 s), or with the
+    /// brake torque held fixed the car keeps oscillating instead of settling.
+    BrakeLimit,
+    /// Beyond the traction limit: driven wheels spin (slip above 0.5 for 0.2 s), or with the
+    /// drive torque held fixed the car keeps oscillating (the driven wheels spin up and grip
+    /// in turn) instead of settling.
+    TractionLimit,
+    /// Even a steering step ten times smaller than the gain test's runs away: under this
+    /// load the car is not open-loop stable near straight running.
+    StraightUnstable,
+    /// The car did not settle, and with the torque held fixed its oscillation died out: the
+    /// speed controller drove it, also at a quarter of its gains (our driver, not the car).
+    DriverOscillation,
 }
 
 impl StopReason {
@@ -173,6 +195,9 @@ impl StopReason {
 pub enum Phase {
     /// External forces ramp in, the PID holds v, δ = 0.
     Settle,
+    /// The car did not settle: the torque is held fixed to tell the car's oscillation from
+    /// the controller's.
+    SettleCheck,
     /// The small steering step Δδ is applied and held; κ is read at its end.
     StepTest,
     /// Reference procedure only: δ back at 0 until a_y has decayed.
@@ -195,8 +220,9 @@ impl Phase {
 }
 
 /// How the limit of a run was found.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, strum::IntoStaticStr)]
 #[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
 pub enum LimitMethod {
     /// The ramp's a_y peak, with a steady car there (a clean understeer peak): its value.
     RampPeak,
@@ -206,6 +232,13 @@ pub enum LimitMethod {
     RampReference,
     /// The largest a_y of a steady held-steering test (`search.rs`).
     StabilitySearch,
+}
+
+impl LimitMethod {
+    /// The snake_case spelling used in JSON (serde's).
+    pub fn as_str(self) -> &'static str {
+        self.into()
+    }
 }
 
 /// How the limit was found: written to `gggv.json` (not to the CSV).
@@ -263,6 +296,19 @@ pub struct RunResult {
     /// How the limit was found (feasible runs).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub limit: Option<LimitDetail>,
+    /// When (and at which wheels) the reason of an infeasible or failed run was first seen.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop: Option<StopDetail>,
+}
+
+/// When the reason a run stopped was first seen, and where.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StopDetail {
+    /// Simulated time [s].
+    pub t_s: f64,
+    /// The wheels that locked or spun (FL, FR, RL, RR), where wheels were the reason.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wheels: Vec<String>,
 }
 
 /// One recorded sample of a run's time series.
@@ -311,41 +357,6 @@ pub struct TimeSeries {
     pub holds: Vec<TimeSeries>,
 }
 
-/// Where the run is.
-enum Stage<M> {
-    /// External forces ramp in, the PID holds v, δ = 0; the gain test starts once settled.
-    Settle,
-    /// The gain test.
-    Gain(GainTest),
-    /// Reference procedure: δ back at 0 until a_y has decayed (from step `start` on).
-    Return { start: u64 },
-    /// κ is known; the ramp starts from `delta` on a settled, calm car.
-    WaitRamp { delta: f64 },
-    /// δ rises at δ̇.
-    Ramp(Ramp<M>),
-}
-
-impl<M> Stage<M> {
-    fn phase(&self) -> Phase {
-        match self {
-            Stage::Settle => Phase::Settle,
-            Stage::Gain(_) => Phase::StepTest,
-            Stage::Return { .. } => Phase::StepReturn,
-            Stage::WaitRamp { .. } => Phase::WaitRamp,
-            Stage::Ramp(_) => Phase::Ramp,
-        }
-    }
-}
-
-/// How the stepping loop ended (built once per run, so its size does not matter).
-#[allow(clippy::large_enum_variant)]
-enum End<M> {
-    /// Before or without a ramp result.
-    Plain(Status, StopReason),
-    /// The ramp ended.
-    Ramp(RampEnd, Ramp<M>),
-}
-
 /// Runs the manoeuvre for `target` on `model`.
 ///
 /// `record` receives the full time series when given (the held-steering tests in
@@ -356,273 +367,40 @@ pub fn run<M: VehicleModel>(
     model: &mut M,
     target: &Target,
     s: &ManeuverSettings,
-    drive: &DriveSettings,
+    drive_settings: &DriveSettings,
     mut record: Option<&mut TimeSeries>,
     cancel: Option<&AtomicBool>,
 ) -> RunResult {
+    let cx = Ctx {
+        s,
+        drive: drive_settings,
+        ax_target: target.ax_mps2,
+        ramp_rate: 0.0,
+        cancel,
+    };
     let mut plant = Plant::new(model.clone(), target, s);
-    let n = Counts::new(s, plant.c.n_mean);
     let mut rec = record
         .as_deref_mut()
-        .map(|ts| Recorder::new(ts, &plant.model));
-    let mut stage: Stage<M> = Stage::Settle;
-    let mut kappa = None;
-    let mut delta_rate = None;
-    let mut sent = (0.0, 0.0); // (δ sent, a_y cosβ) of the last step
-    let mut o = plant::Observation::nan(0);
-
-    let end: End<M> = 'run: loop {
-        // Only the copied fields leave the plant here, so the plant itself stays in registers.
-        if let Stage::Ramp(r) = &mut stage {
-            if s.stability_search && r.due(plant.steps) {
-                r.keep(plant.save(), plant.steps, sent.0, sent.1);
-            }
-        }
-        if let Err(reason) = plant.observe(s, cancel, &mut o) {
-            break End::Plain(Status::Failed, reason);
-        }
-        if o.active && o.speed_err.abs() > s.speed_loss_mps {
-            break match stage {
-                Stage::Ramp(r) => End::Ramp(r.end(StopReason::SpeedLost, s), r),
-                _ => End::Plain(Status::Infeasible, StopReason::SpeedLost),
-            };
-        }
-        if o.i >= plant.c.max_steps {
-            break match stage {
-                Stage::Settle | Stage::Gain(_) => {
-                    End::Plain(Status::Infeasible, StopReason::TimeLimit)
-                }
-                _ => End::Plain(Status::Failed, StopReason::TimeLimit),
-            };
-        }
-
-        // The current phase decides δ; a phase that ends hands the same sample on. The ramp,
-        // where most samples fall, goes first.
-        let ramp_step = match &mut stage {
-            Stage::Ramp(r) => Some(r.sample(Signals::of(&o), s, &n)),
-            _ => None,
-        };
-        let delta = match ramp_step {
-            Some(Ok(d)) => d,
-            Some(Err(e)) => {
-                let Stage::Ramp(r) = std::mem::replace(&mut stage, Stage::Settle) else {
-                    unreachable!("the stage is the ramp")
-                };
-                break 'run End::Ramp(e, r);
-            }
-            None => loop {
-                match &mut stage {
-                    Stage::Settle => {
-                        if o.settled {
-                            stage = Stage::Gain(GainTest::new(Signals::of(&o), plant.c.n_mean));
-                            continue;
-                        }
-                        break 0.0;
-                    }
-                    Stage::Gain(g) => match g.sample(Signals::of(&o), s, &n) {
-                        GainStep::Steer(d) => break d,
-                        GainStep::Restart => {
-                            stage = Stage::Settle;
-                            break 0.0;
-                        }
-                        GainStep::Fail(reason) => break 'run End::Plain(Status::Failed, reason),
-                        GainStep::Measured(k) => {
-                            kappa = Some(k);
-                            // The reference ramps at whatever rate its κ gives, even a negative one.
-                            let usable = match s.scoring {
-                                Scoring::LastStable => k > 0.0,
-                                Scoring::Reference => k != 0.0,
-                            };
-                            if !(k.is_finite() && usable) {
-                                break 'run End::Plain(
-                                    Status::Failed,
-                                    StopReason::KappaNotPositive,
-                                );
-                            }
-                            delta_rate = Some(s.target_ay_rate_mps3 / k);
-                            stage = if s.ramp_from_step {
-                                Stage::WaitRamp {
-                                    delta: s.step_delta_rad,
-                                }
-                            } else {
-                                Stage::Return { start: o.i }
-                            };
-                            continue;
-                        }
-                    },
-                    Stage::Return { start } => {
-                        if o.settled
-                            && o.i - *start > n.ret.saturating_sub(n.read)
-                            && o.ay_vf < s.step_return_ay_mps2
-                        {
-                            stage = Stage::WaitRamp { delta: 0.0 };
-                            continue;
-                        }
-                        break 0.0;
-                    }
-                    Stage::WaitRamp { delta } => {
-                        if o.settled && o.yaw_err_rate < s.ramp_start_yaw_err_rate {
-                            let rate = delta_rate.unwrap_or(0.0);
-                            stage = Stage::Ramp(Ramp::new(*delta, rate, o.i, &n));
-                            continue;
-                        }
-                        break *delta;
-                    }
-                    Stage::Ramp(r) => match r.sample(Signals::of(&o), s, &n) {
-                        Ok(d) => break d,
-                        Err(e) => {
-                            let Stage::Ramp(r) = std::mem::replace(&mut stage, Stage::Settle)
-                            else {
-                                unreachable!("the stage is the ramp")
-                            };
-                            break 'run End::Ramp(e, r);
-                        }
-                    },
-                }
-            },
-        };
-        plant.actuate(&o, delta, stage.phase(), s, drive, rec.as_mut());
-        sent = (if o.active { delta } else { 0.0 }, o.ay_vf);
-    };
+        .map(|ts| Recorder::new(ts, &plant.model, 0, 0.0));
+    let mut phases = Sequence::new(s, plant.c.n_mean);
+    let end = drive(&mut plant, &mut phases, &cx, rec.as_mut());
     if let Some(last) = rec.as_mut().and_then(|r| r.series.samples.last_mut()) {
         last.phase = Phase::Stopped;
     }
-
-    let mut steps = plant.steps;
-    let (status, stop_reason, limit, detail) = match end {
-        End::Plain(status, reason) => (status, reason, None, None),
-        End::Ramp(e, ramp) => {
-            let status = if e.unstable {
-                Status::Oversteer
-            } else {
-                Status::Understeer
-            };
-            let reason = match (e.limit, e.unstable) {
-                (None, true) => StopReason::NoStableSample,
-                _ => e.reason,
-            };
-            let clean = !e.unstable
-                && matches!(e.reason, StopReason::PeakFound | StopReason::SteeringLimit)
-                && e.limit
-                    .is_some_and(|l| l.yaw_err < s.clean_peak_yaw_err_radps);
-            let method = match s.scoring {
-                Scoring::Reference => LimitMethod::RampReference,
-                Scoring::LastStable if e.unstable => LimitMethod::RampLastStable,
-                Scoring::LastStable => LimitMethod::RampPeak,
-            };
-            let ramp_detail = |l: &LimitSample| LimitDetail {
-                method,
-                delta_rad: l.delta,
-                ramp_ay_corr_mps2: search::ay_corr(max0(l.ay_vf), l.q, target.ax_mps2),
-                ramp_delta_rad: l.delta,
-                bracket_rad: None,
-                fold: None,
-                holds: Vec::new(),
-            };
-            if !s.stability_search || clean || ramp.snaps.is_empty() {
-                let status = if e.limit.is_some() {
-                    status
-                } else {
-                    Status::Failed
-                };
-                (status, reason, e.limit, e.limit.as_ref().map(ramp_detail))
-            } else {
-                let cx = search::Ctx {
-                    s,
-                    drive,
-                    ax_target: target.ax_mps2,
-                    cancel,
-                };
-                let ramp_vf = e.limit.map_or(ramp.running_max_vf(), |l| l.ay_vf);
-                let holds = record.map(|ts| &mut ts.holds);
-                let found = search::search(
-                    &ramp.snaps,
-                    plant.c,
-                    ramp.delta,
-                    ramp_vf,
-                    &cx,
-                    &mut steps,
-                    holds,
-                );
-                let mut detail = e.limit.as_ref().map(ramp_detail).unwrap_or(LimitDetail {
-                    method,
-                    delta_rad: f64::NAN,
-                    ramp_ay_corr_mps2: f64::NAN,
-                    ramp_delta_rad: f64::NAN,
-                    bracket_rad: None,
-                    fold: None,
-                    holds: Vec::new(),
-                });
-                detail.method = LimitMethod::StabilitySearch;
-                detail.bracket_rad = Some([found.bracket.0, found.bracket.1]);
-                detail.holds = found.holds;
-                match (found.cancelled, found.best) {
-                    (true, _) => (Status::Failed, StopReason::Cancelled, None, Some(detail)),
-                    (false, None) => (
-                        Status::Failed,
-                        StopReason::NoSteadyState,
-                        None,
-                        Some(detail),
-                    ),
-                    (false, Some((best, q))) => {
-                        // The fold itself, where a fit through the steady holds below the
-                        // bracket's top places it within `hold.fold_max_share` above the
-                        // best hold; otherwise the best steady hold.
-                        let fold = found.fold_fit.filter(|f| {
-                            f.ay_vf >= best.ay_vf_mps2
-                                && f.ay_vf <= best.ay_vf_mps2 * (1.0 + s.hold.fold_max_share)
-                        });
-                        let l = match fold {
-                            Some(f) => {
-                                detail.fold = Some([f.delta, f.ay_vf]);
-                                let q = libm::tan(f.beta);
-                                LimitSample {
-                                    ay_vf: f.ay_vf,
-                                    ay_body: f.ay_vf * (1.0 + q * q).sqrt(),
-                                    q,
-                                    yaw_err: 0.0,
-                                    delta: f.delta,
-                                }
-                            }
-                            None => LimitSample {
-                                ay_vf: best.ay_vf_mps2,
-                                ay_body: best.ay_body_mps2,
-                                q,
-                                yaw_err: 0.0,
-                                delta: best.delta_rad,
-                            },
-                        };
-                        detail.delta_rad = l.delta;
-                        (status, reason, Some(l), Some(detail))
-                    }
-                }
-            }
-        }
+    let work = Work {
+        periods: plant.steps,
+        model_steps: plant.model_steps,
     };
+    let consts = plant.c;
     *model = plant.model;
-
-    let limit = if status.is_feasible() { limit } else { None };
-    let limit = limit.map(|l| LimitSample {
-        ay_vf: max0(l.ay_vf),
-        ..l
-    });
-    RunResult {
-        target: *target,
-        status,
-        stop_reason,
-        ay_corr_mps2: limit.map(|l| search::ay_corr(l.ay_vf, l.q, target.ax_mps2)),
-        ay_body_mps2: limit.map(|l| l.ay_body),
-        ay_vf_mps2: limit.map(|l| l.ay_vf),
-        beta_rad: limit.map(|l| libm::atan(l.q)),
-        kappa_mps2_per_rad: kappa,
-        delta_rate_radps: delta_rate,
-        steps,
-        simulated_s: steps as f64 * s.dt_s,
-        adaptive: false,
-        limit: if status.is_feasible() {
-            detail
-        } else {
-            detail.filter(|d| !d.holds.is_empty())
-        },
-    }
+    result::finish(
+        end,
+        target,
+        consts,
+        &cx,
+        work,
+        phases.kappa,
+        phases.delta_rate,
+        record.map(|ts| &mut ts.holds),
+    )
 }

@@ -1,13 +1,14 @@
-//! The phases of one run, each with its own stop rules: [`GainTest`] measures κ, [`Ramp`]
-//! raises δ and saves states for the stability search. Settling, the reference's return to
-//! straight running and the wait for a calm car are one condition each, kept in
-//! [`Stage`]'s match in `run`.
+//! The phases of one run and the order they come in ([`Sequence`], the run's [`Driver`]):
+//! settle (with its check of a car that does not settle), the gain test, the reference's
+//! return to straight running, the wait for a calm car, and the ramp. Each phase is a small
+//! type with its own stop rules; a phase that ends hands the same sample to the next one.
 
-use super::plant::{Observation, Saved};
-use super::search::Snapshot;
-use super::steady::Trend;
-use super::{ManeuverSettings, Scoring, StopReason};
-use crate::model::VehicleModel;
+use super::drive::{Control, Driver};
+use super::gain::{GainStep, GainTest};
+use super::plant::{Observation, Plant, Saved};
+use super::ramp::{Ramp, RampEnd, SNAPSHOT_EVERY_S};
+use super::{ManeuverSettings, Phase, Scoring, Status, StopDetail, StopReason};
+use crate::model::{VehicleModel, WHEELS};
 
 /// A candidate limit sample of the ramp.
 #[derive(Clone, Copy, Debug)]
@@ -16,7 +17,8 @@ pub(super) struct LimitSample {
     pub ay_body: f64,
     /// tan β.
     pub q: f64,
-    pub yaw_err: f64,
+    /// The yaw error against the kinematic steady yaw rate (`Observation::yaw_err_kin`).
+    pub yaw_err_kin: f64,
     /// The steering angle the sample was taken under [rad].
     pub delta: f64,
 }
@@ -33,6 +35,7 @@ pub(super) struct Signals {
     pub q: f64,
     pub ay_rate: f64,
     pub yaw_err: f64,
+    pub yaw_err_kin: f64,
     pub yaw_err_rate: f64,
 }
 
@@ -48,80 +51,9 @@ impl Signals {
             q: o.q,
             ay_rate: o.ay_rate,
             yaw_err: o.yaw_err,
+            yaw_err_kin: o.yaw_err_kin,
             yaw_err_rate: o.yaw_err_rate,
         }
-    }
-}
-
-/// The gain test: a small steering step Δδ, held until the response is steady; κ = Δa_y/Δδ.
-#[derive(Clone, Debug)]
-pub(super) struct GainTest {
-    start: u64,
-    ay_at_start: f64,
-    ay: Trend,
-    beta: Trend,
-}
-
-/// What the gain test asks of the step.
-pub(super) enum GainStep {
-    /// Steer this δ and go on.
-    Steer(f64),
-    /// The car is no longer calm: back to settling.
-    Restart,
-    /// κ [m/s² per rad] was read on a steady response.
-    Measured(f64),
-    /// The run ends.
-    Fail(StopReason),
-}
-
-impl GainTest {
-    pub fn new(o: Signals, n_mean: u64) -> Self {
-        Self {
-            start: o.i,
-            ay_at_start: o.ay_vf,
-            ay: Trend::new(n_mean),
-            beta: Trend::new(n_mean),
-        }
-    }
-
-    pub fn sample(&mut self, o: Signals, s: &ManeuverSettings, n: &Counts) -> GainStep {
-        if !o.calm {
-            return GainStep::Restart;
-        }
-        let k = o.i - self.start;
-        self.ay.push(o.ay_vf);
-        self.beta.push(libm::atan(o.q));
-        let steady = s.step_steady_ay_rate_mps3 <= 0.0 || self.steady(&o, s, n.window_s);
-        if !steady && k >= n.read + n.hold_max {
-            return GainStep::Fail(StopReason::KappaNotSteady);
-        }
-        if k >= n.read && steady {
-            // gggv: the change of a_y over the step; the reference: a_y itself.
-            let base = match s.scoring {
-                Scoring::LastStable => self.ay_at_start,
-                Scoring::Reference => 0.0,
-            };
-            return GainStep::Measured((o.ay_vf - base) / s.step_delta_rad);
-        }
-        GainStep::Steer(s.step_delta_rad * ((k + 1).min(n.rise) as f64 / n.rise as f64))
-    }
-
-    /// The response is steady: a_y cosβ's rate over the moving-mean window below
-    /// `step_steady_ay_rate_mps3`, and over each of the last two whole windows too, β's
-    /// below `step_steady_beta_rate_radps` over both, and the yaw error below
-    /// `clean_peak_yaw_err_radps`.
-    fn steady(&self, o: &Signals, s: &ManeuverSettings, window_s: f64) -> bool {
-        let ay_tol = s.step_steady_ay_rate_mps3 * window_s;
-        let beta_tol = s.step_steady_beta_rate_radps * window_s;
-        let (a1, a2) = self.ay.changes();
-        let (b1, b2) = self.beta.changes();
-        o.ay_rate.abs() < s.step_steady_ay_rate_mps3
-            && self.ay.ready()
-            && a1.abs() < ay_tol
-            && a2.abs() < ay_tol
-            && b1.abs() < beta_tol
-            && b2.abs() < beta_tol
-            && o.yaw_err < s.clean_peak_yaw_err_radps
     }
 }
 
@@ -137,158 +69,412 @@ pub(super) struct Counts {
     pub window_s: f64,
     /// Steps between two saved ramp states.
     pub snap_every: u64,
+    /// Moving-mean windows of growing changes after which a gain-test response runs away.
+    pub growing_blocks: u32,
+    /// Samples a wheel must stay locked or spinning before the run ends.
+    pub wheel_hold: u64,
+    /// Samples the car may take to settle once the forces are full before it is checked.
+    pub settle_max: u64,
+    /// Samples of the check with the torque held fixed.
+    pub check: u64,
 }
 
 impl Counts {
     pub fn new(s: &ManeuverSettings, n_mean: u64) -> Self {
+        let window_s = n_mean as f64 * s.dt_s;
         Self {
             rise: s.steps(s.step_rise_s).max(1),
             read: s.steps(s.step_read_s),
             ret: s.steps(s.step_return_s),
             no_increase: s.steps(s.no_increase_s),
             hold_max: s.steps(s.step_hold_max_s),
-            window_s: n_mean as f64 * s.dt_s,
+            window_s,
             snap_every: s.steps(SNAPSHOT_EVERY_S).max(1),
+            growing_blocks: libm::ceil(GROWING_S / window_s) as u32,
+            wheel_hold: s.steps(WHEEL_HOLD_S).max(1),
+            settle_max: s.steps(s.settle_max_s),
+            check: s.steps(CHECK_S).max(4),
         }
     }
 }
 
-/// Time between two ramp states saved for the stability search [s].
-const SNAPSHOT_EVERY_S: f64 = 0.1;
-/// Most saved ramp states; beyond it every other one is dropped and the spacing doubled.
-const MAX_SNAPSHOTS: usize = 512;
+/// A gain-test response whose changes grow this long has left straight running [s].
+const GROWING_S: f64 = 1.0;
+/// A wheel whose slip ω r / v_x − 1 stays beyond ±[`WHEEL_SLIP_LIMIT`] this long is locked
+/// (braking) or spinning (drive) [s].
+const WHEEL_HOLD_S: f64 = 0.2;
+/// Far past the force peak of any tire (at 0.05–0.25): a wheel there slides.
+const WHEEL_SLIP_LIMIT: f64 = 0.5;
+/// Length of the settle check with the torque held fixed [s].
+const CHECK_S: f64 = 2.0;
+/// An a_x oscillation smaller than this [m/s², peak to peak] at the end of the check has
+/// died out.
+const CHECK_AX_MPS2: f64 = 0.05;
+/// The settle check's retry runs the speed controller at this share of its gains.
+const RETRY_GAIN: f64 = 0.25;
+/// Time constant of the torque mean the settle check holds [s].
+const TORQUE_MEAN_S: f64 = 0.5;
+/// The gain test is retried with a step this share of the one the car did not hold, down
+/// to `RETRY_STEPS` retries.
+const STEP_RETRY_SHARE: f64 = 0.1;
+const RETRY_STEPS: u32 = 1;
 
-/// How the ramp ended.
+/// How the run's phases ended (built once per run, so its size does not matter).
+#[allow(clippy::large_enum_variant)]
+pub(super) enum End<M> {
+    /// Before or without a ramp result.
+    Plain(Status, StopReason, Option<StopDetail>),
+    /// The ramp ended.
+    Ramp(RampEnd, Ramp<M>),
+}
+
+/// Where the run is.
+enum Stage<M> {
+    /// External forces ramp in, the PID holds v, δ = 0; the gain test starts once settled.
+    Settle { since: u64 },
+    /// The car did not settle: the torque is held at its mean to see whether the car or the
+    /// controller oscillates.
+    Check(Check),
+    /// The gain test.
+    Gain(GainTest),
+    /// Reference procedure: δ back at 0 until a_y has decayed (from step `start` on).
+    Return { start: u64 },
+    /// κ is known; the ramp starts from `delta` on a settled, calm car.
+    WaitRamp { delta: f64, since: u64 },
+    /// δ rises at δ̇.
+    Ramp(Ramp<M>),
+}
+
+/// The settle check: a_x's spread early and late in a stretch with the torque held fixed.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct RampEnd {
-    pub reason: StopReason,
-    /// The limit sample by the ramp's scoring, and whether it flags open-loop instability.
-    pub limit: Option<LimitSample>,
-    pub unstable: bool,
+struct Check {
+    start: u64,
+    torque: f64,
+    early: (f64, f64),
+    late: (f64, f64),
 }
 
-/// The ramp: δ rises at δ̇ until a stop rule fires.
-pub(super) struct Ramp<M> {
-    pub delta: f64,
-    rate: f64,
-    running_max: Option<LimitSample>,
-    last_stable: Option<LimitSample>,
-    /// Reference scoring: the last stable sample at the first sample with e > `yaw_err_max`.
-    flagged: Option<Option<LimitSample>>,
-    no_increase: u64,
-    /// States saved for the stability search.
-    pub snaps: Vec<Snapshot<M>>,
-    snap_every: u64,
-    next_snap: u64,
+/// Locked or spinning wheels, and since when.
+#[derive(Clone, Copy, Debug, Default)]
+struct WheelWatch {
+    since: Option<u64>,
+    wheels: [bool; 4],
 }
 
-impl<M: VehicleModel> Ramp<M> {
-    pub fn new(delta: f64, rate: f64, i: u64, n: &Counts) -> Self {
-        Self {
-            delta,
-            rate,
-            running_max: None,
-            last_stable: None,
-            flagged: None,
-            no_increase: 0,
-            snaps: Vec::new(),
-            snap_every: n.snap_every,
-            next_snap: i + 1,
+impl WheelWatch {
+    /// Watches one sample; `Some` when a wheel has been locked or spinning for `hold`
+    /// samples: the reason, the first such sample and the wheels.
+    fn watch(&mut self, o: &Observation, hold: u64) -> Option<(StopReason, u64, [bool; 4])> {
+        let sliding = o.slip.map(|k| k.abs() > WHEEL_SLIP_LIMIT);
+        if !o.active || !sliding.iter().any(|&w| w) {
+            self.since = None;
+            return None;
         }
-    }
-
-    /// The largest a_y cosβ of the ramp so far.
-    pub fn running_max_vf(&self) -> f64 {
-        self.running_max.map_or(0.0, |m| m.ay_vf)
-    }
-
-    /// Whether a saved state is due at step `steps`.
-    #[inline]
-    pub fn due(&self, steps: u64) -> bool {
-        steps >= self.next_snap
-    }
-
-    /// Keeps `saved` (the plant before its next step, at step `steps`).
-    pub fn keep(&mut self, saved: Saved<M>, steps: u64, delta_sent: f64, ay_vf: f64) {
-        if self.snaps.len() >= MAX_SNAPSHOTS {
-            let mut keep = false;
-            self.snaps.retain(|_| {
-                keep = !keep;
-                keep
-            });
-            self.snap_every *= 2;
+        let since = *self.since.get_or_insert(o.i);
+        for (w, s) in self.wheels.iter_mut().zip(sliding) {
+            *w |= s;
         }
-        self.snaps.push(Snapshot {
-            saved,
-            delta: delta_sent,
-            ay_vf,
-        });
-        self.next_snap = steps + self.snap_every;
-    }
-
-    /// One ramp sample: the stop rules, then δ += δ̇·t_s.
-    #[inline(always)]
-    pub fn sample(&mut self, o: Signals, s: &ManeuverSettings, n: &Counts) -> Result<f64, RampEnd> {
-        let here = LimitSample {
-            ay_vf: o.ay_vf,
-            ay_body: o.ay_body,
-            q: o.q,
-            yaw_err: o.yaw_err,
-            delta: self.delta,
+        if o.i - since < hold {
+            return None;
+        }
+        let locked = (0..4).any(|i| self.wheels[i] && o.slip[i] < 0.0);
+        let reason = if locked {
+            StopReason::BrakeLimit
+        } else {
+            StopReason::TractionLimit
         };
-        if self.running_max.is_none_or(|m| here.ay_vf > m.ay_vf) {
-            self.running_max = Some(here);
+        Some((reason, since, self.wheels))
+    }
+}
+
+/// The run's phases in order, as one [`Driver`].
+pub(super) struct Sequence<'a, M> {
+    s: &'a ManeuverSettings,
+    n: Counts,
+    stage: Stage<M>,
+    /// The gain κ [m/s² per rad], once measured.
+    pub kappa: Option<f64>,
+    /// The ramp rate δ̇ [rad/s], once κ is known.
+    pub delta_rate: Option<f64>,
+    /// (δ sent, a_y cosβ) of the last sample.
+    sent: (f64, f64),
+    wheels: WheelWatch,
+    torque_mean: f64,
+    /// The settle check found a decaying oscillation once and slowed the controller.
+    retried: bool,
+    /// The gain test's step [rad] and how often it was made smaller.
+    step: f64,
+    step_retries: u32,
+    /// The settled plant the gain test started from.
+    gain_start: Option<Saved<M>>,
+    n_mean: u64,
+}
+
+impl<'a, M: VehicleModel> Sequence<'a, M> {
+    pub fn new(s: &'a ManeuverSettings, n_mean: u64) -> Self {
+        Self {
+            s,
+            n: Counts::new(s, n_mean),
+            stage: Stage::Settle { since: 0 },
+            kappa: None,
+            delta_rate: None,
+            sent: (0.0, 0.0),
+            wheels: WheelWatch::default(),
+            torque_mean: 0.0,
+            retried: false,
+            step: s.step_delta_rad,
+            step_retries: 0,
+            gain_start: None,
+            n_mean,
         }
-        if o.yaw_err_rate < s.yaw_err_rate_stable {
-            self.last_stable = Some(here);
-        }
-        match s.scoring {
-            Scoring::LastStable => {
-                if o.yaw_err > s.yaw_err_max || o.yaw_err_rate > s.yaw_err_rate_detect {
-                    return Err(RampEnd {
-                        reason: StopReason::Instability,
-                        limit: self.last_stable,
-                        unstable: true,
-                    });
-                }
-            }
-            Scoring::Reference => {
-                if o.yaw_err > s.yaw_err_max && self.flagged.is_none() {
-                    self.flagged = Some(self.last_stable);
-                }
-                if o.yaw_err_rate > s.yaw_err_rate_detect {
-                    return Err(self.end(StopReason::Instability, s));
-                }
-            }
-        }
-        match o.prev_ay {
-            Some(p) if o.ay_body > p => self.no_increase = 0,
-            _ => self.no_increase += 1,
-        }
-        if self.no_increase > n.no_increase {
-            return Err(self.end(StopReason::PeakFound, s));
-        }
-        if self.delta > s.delta_max_rad {
-            return Err(self.end(StopReason::SteeringLimit, s));
-        }
-        self.delta += self.rate * s.dt_s;
-        Ok(self.delta)
     }
 
-    /// The ramp ends for a reason other than its instability rule (a peak, the steering or
-    /// speed limit): gggv takes the running maximum, the reference its flag.
-    pub fn end(&self, reason: StopReason, s: &ManeuverSettings) -> RampEnd {
-        match (s.scoring, self.flagged) {
-            (Scoring::Reference, Some(limit)) => RampEnd {
-                reason,
-                limit,
-                unstable: true,
+    fn plain(status: Status, reason: StopReason, detail: Option<StopDetail>) -> Control<End<M>> {
+        Control::Done(End::Plain(status, reason, detail))
+    }
+
+    /// Ends the ramp: the stage becomes settling again (it is not used any more).
+    fn end_ramp(&mut self, e: RampEnd) -> Control<End<M>> {
+        let Stage::Ramp(r) = std::mem::replace(&mut self.stage, Stage::Settle { since: 0 }) else {
+            unreachable!("the stage is the ramp")
+        };
+        Control::Done(End::Ramp(e, r))
+    }
+
+    /// The stages before the ramp: δ for this sample, or the end of the run.
+    fn before_ramp(&mut self, o: &Observation, plant: &mut Plant<M>) -> Control<End<M>> {
+        let s = self.s;
+        let n = self.n;
+        loop {
+            match &mut self.stage {
+                Stage::Settle { since } => {
+                    if o.settled {
+                        self.gain_start = Some(plant.save());
+                        self.stage =
+                            Stage::Gain(GainTest::new(Signals::of(o), self.n_mean, self.step));
+                        continue;
+                    }
+                    if s.settle_max_s > 0.0 && o.i >= (*since).max(plant.c.full_ext) + n.settle_max
+                    {
+                        plant.freeze_torque(Some(self.torque_mean));
+                        self.stage = Stage::Check(Check {
+                            start: o.i,
+                            torque: self.torque_mean,
+                            early: (f64::INFINITY, f64::NEG_INFINITY),
+                            late: (f64::INFINITY, f64::NEG_INFINITY),
+                        });
+                        continue;
+                    }
+                    return Control::Steer(0.0);
+                }
+                Stage::Check(c) => {
+                    let k = o.i - c.start;
+                    let ax = o.out.a_x_mps2;
+                    let quarter = n.check / 4;
+                    let spread = |r: &mut (f64, f64)| *r = (r.0.min(ax), r.1.max(ax));
+                    if k < quarter {
+                        spread(&mut c.early);
+                    } else if k >= n.check - quarter {
+                        spread(&mut c.late);
+                    }
+                    if k + 1 < n.check {
+                        return Control::Steer(0.0);
+                    }
+                    let (early, late) = (c.early.1 - c.early.0, c.late.1 - c.late.0);
+                    let (start, torque) = (c.start, c.torque);
+                    plant.freeze_torque(None);
+                    if late > CHECK_AX_MPS2 && late >= 0.5 * early {
+                        // With the inputs fixed the car keeps oscillating: the car, not the
+                        // controller, cannot hold this (v, a_x).
+                        let reason = if torque >= 0.0 {
+                            StopReason::TractionLimit
+                        } else {
+                            StopReason::BrakeLimit
+                        };
+                        let detail = StopDetail::at(start, s.dt_s, None);
+                        return Self::plain(Status::Infeasible, reason, Some(detail));
+                    }
+                    if self.retried {
+                        let detail = StopDetail::at(start, s.dt_s, None);
+                        return Self::plain(
+                            Status::Failed,
+                            StopReason::DriverOscillation,
+                            Some(detail),
+                        );
+                    }
+                    // The oscillation died with the torque fixed: the controller drove it.
+                    self.retried = true;
+                    plant.scale_pid(RETRY_GAIN);
+                    self.stage = Stage::Settle { since: o.i };
+                    return Control::Steer(0.0);
+                }
+                Stage::Gain(g) => match g.sample(Signals::of(o), s, &n) {
+                    GainStep::Steer(d) => return Control::Steer(d),
+                    GainStep::Restart => {
+                        self.stage = Stage::Settle { since: o.i };
+                        return Control::Steer(0.0);
+                    }
+                    GainStep::Diverges => {
+                        let saved = self.gain_start.take();
+                        match saved {
+                            Some(saved) if self.step_retries < RETRY_STEPS => {
+                                // A smaller step from the settled straight-running state: a
+                                // car whose fold lies below the first step holds it.
+                                self.step_retries += 1;
+                                self.step *= STEP_RETRY_SHARE;
+                                *plant = Plant::resume(&saved, plant.c);
+                                self.stage = Stage::Settle { since: plant.steps };
+                                return Control::Again;
+                            }
+                            _ => {
+                                let detail = StopDetail::at(o.i, s.dt_s, None);
+                                return Self::plain(
+                                    Status::Infeasible,
+                                    StopReason::StraightUnstable,
+                                    Some(detail),
+                                );
+                            }
+                        }
+                    }
+                    GainStep::Measured(k) => {
+                        self.kappa = Some(k);
+                        // The reference ramps at whatever rate its κ gives, even a negative one.
+                        let usable = match s.scoring {
+                            Scoring::LastStable => k > 0.0,
+                            Scoring::Reference => k != 0.0,
+                        };
+                        if !(k.is_finite() && usable) {
+                            return Self::plain(Status::Failed, StopReason::KappaNotPositive, None);
+                        }
+                        self.delta_rate = Some(s.target_ay_rate_mps3 / k);
+                        self.stage = if s.ramp_from_step {
+                            Stage::WaitRamp {
+                                delta: g.step(),
+                                since: o.i,
+                            }
+                        } else {
+                            Stage::Return { start: o.i }
+                        };
+                        continue;
+                    }
+                },
+                Stage::Return { start } => {
+                    if o.settled
+                        && o.i - *start > n.ret.saturating_sub(n.read)
+                        && o.ay_vf < s.step_return_ay_mps2
+                    {
+                        self.stage = Stage::WaitRamp {
+                            delta: 0.0,
+                            since: o.i,
+                        };
+                        continue;
+                    }
+                    return Control::Steer(0.0);
+                }
+                Stage::WaitRamp { delta, since } => {
+                    // A car that takes longer than a settle to calm down at the step starts
+                    // the ramp anyway: the ramp only needs κ, and the search checks the limit.
+                    let waited = s.settle_max_s > 0.0 && o.i >= *since + n.settle_max;
+                    if (o.settled && o.yaw_err_rate < s.ramp_start_yaw_err_rate) || waited {
+                        let rate = self.delta_rate.unwrap_or(0.0);
+                        self.stage = Stage::Ramp(Ramp::new(*delta, rate, o.i, &n));
+                        continue;
+                    }
+                    return Control::Steer(*delta);
+                }
+                // The ramp begins on this sample.
+                Stage::Ramp(r) => {
+                    let step = r.sample(Signals::of(o), s, &n);
+                    return match step {
+                        Ok(d) => Control::Steer(d),
+                        Err(e) => self.end_ramp(e),
+                    };
+                }
+            }
+        }
+    }
+}
+
+impl<M: VehicleModel> Driver<M> for Sequence<'_, M> {
+    type Output = End<M>;
+
+    fn phase(&self) -> Phase {
+        match self.stage {
+            Stage::Settle { .. } => Phase::Settle,
+            Stage::Check(_) => Phase::SettleCheck,
+            Stage::Gain(_) => Phase::StepTest,
+            Stage::Return { .. } => Phase::StepReturn,
+            Stage::WaitRamp { .. } => Phase::WaitRamp,
+            Stage::Ramp(_) => Phase::Ramp,
+        }
+    }
+
+    #[inline(always)]
+    fn sample(&mut self, o: &Observation, plant: &mut Plant<M>) -> Control<End<M>> {
+        let s = self.s;
+        if let Stage::Ramp(r) = &mut self.stage {
+            if s.stability_search && r.due(plant.steps) {
+                r.keep(plant.save(), plant.steps, self.sent.0, self.sent.1);
+            }
+        }
+        if o.active && o.speed_err.abs() > s.speed_loss_mps {
+            return match &self.stage {
+                Stage::Ramp(r) => {
+                    let e = r.end(StopReason::SpeedLost, s);
+                    self.end_ramp(e)
+                }
+                _ => {
+                    let detail = StopDetail::at(o.i, s.dt_s, None);
+                    Self::plain(Status::Infeasible, StopReason::SpeedLost, Some(detail))
+                }
+            };
+        }
+        if o.i >= plant.c.max_steps {
+            return Self::plain(Status::Failed, StopReason::TimeLimit, None);
+        }
+        let delta = match &mut self.stage {
+            // The ramp, where most samples fall, goes first.
+            Stage::Ramp(r) => match r.sample(Signals::of(o), s, &self.n) {
+                Ok(d) => d,
+                Err(e) => return self.end_ramp(e),
             },
-            _ => RampEnd {
-                reason,
-                limit: self.running_max,
-                unstable: false,
-            },
+            _ => {
+                if s.wheel_limits {
+                    if let Some((reason, since, wheels)) = self.wheels.watch(o, self.n.wheel_hold)
+                    {
+                        let detail = StopDetail::at(since, s.dt_s, Some(wheels));
+                        return Self::plain(Status::Infeasible, reason, Some(detail));
+                    }
+                }
+                self.torque_mean += (o.torque - self.torque_mean) * (s.dt_s / TORQUE_MEAN_S).min(1.0);
+                match self.before_ramp(o, plant) {
+                    Control::Steer(d) => d,
+                    other => return other,
+                }
+            }
+        };
+        self.sent = (if o.active { delta } else { 0.0 }, o.ay_vf);
+        Control::Steer(delta)
+    }
+
+    fn interrupted(&mut self, reason: StopReason, _last: &Observation) -> End<M> {
+        End::Plain(Status::Failed, reason, None)
+    }
+}
+
+impl StopDetail {
+    /// The detail of a stop first seen at sample `i`, naming `wheels` where given.
+    pub(super) fn at(i: u64, dt_s: f64, wheels: Option<[bool; 4]>) -> Self {
+        Self {
+            t_s: i as f64 * dt_s,
+            wheels: wheels
+                .map(|w| {
+                    (0..4)
+                        .filter(|&k| w[k])
+                        .map(|k| WHEELS[k].to_string())
+                        .collect()
+                })
+                .unwrap_or_default(),
         }
     }
 }

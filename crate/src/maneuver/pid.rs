@@ -41,6 +41,16 @@ impl SpeedPid {
         }
     }
 
+    /// The same controller with every gain times `factor` (its integral kept).
+    pub fn scaled(self, factor: f64) -> Self {
+        Self {
+            kp: self.kp * factor,
+            ki: self.ki * factor,
+            kd: self.kd * factor,
+            ..self
+        }
+    }
+
     /// One controller update with error `e` over `dt_s` and a feedforward `bias` added to
     /// the output; returns the clamped output.
     #[inline]

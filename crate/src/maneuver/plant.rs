@@ -1,7 +1,8 @@
 //! The plant of one run: the model with its speed controller, external forces and the
 //! moving means of its signals. Every phase sees the model through one [`Observation`] per
-//! step and answers with a steering angle; the plant turns that into inputs and steps the
-//! model. A `Plant` is `Clone`, so the stability search can hold the steering from a state
+//! control period and answers with a steering angle; the plant turns that into inputs and
+//! integrates the model over the period (in substeps where the model's stable step asks for
+//! them). A `Plant` is `Clone`, so the stability search can hold the steering from a state
 //! saved during the ramp (`search.rs`).
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -27,8 +28,11 @@ pub(super) struct Consts {
     wait_ext: u64,
     inv_ext_ramp: f64,
     inv_window_dt: f64,
-    full_ext: u64,
+    /// The first sample with the external forces at full value.
+    pub full_ext: u64,
     pub max_steps: u64,
+    /// Share of the model's stable step a substep may take (0: no substeps).
+    substep_margin: f64,
 }
 
 /// What the previous sample leaves for the moving means.
@@ -44,7 +48,7 @@ struct Previous {
 /// One sample as the phases see it.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Observation {
-    /// Step index of the sample (sample 0 is the state after reset).
+    /// Index of the sample (sample 0 is the state after reset; one per control period).
     pub i: u64,
     /// The model's outputs.
     pub out: Outputs,
@@ -56,8 +60,13 @@ pub(super) struct Observation {
     pub ay_vf: f64,
     /// Body a_y of the previous sample, if any (for the ramp's "no increase" count).
     pub prev_ay: Option<f64>,
-    /// Yaw error e = |mean ψ̇ − mean ψ̇_ss| [rad/s] (0 until the means are full).
+    /// Yaw error e = |mean ψ̇ − mean ψ̇_ss| with ψ̇_ss = a_y cosβ / v [rad/s] (the
+    /// reference's form; 0 until the means are full).
     pub yaw_err: f64,
+    /// The yaw error against the kinematic steady yaw rate a_y / (v cosβ) [rad/s]: zero in
+    /// any steady turn. The reference's ψ̇_ss is short of it by ψ̇ sin²β, 0.01 rad/s at
+    /// v = 10 m/s and β = 0.11 rad, so a steadiness test on it can never pass there.
+    pub yaw_err_kin: f64,
     /// Yaw-error rate ė [rad/s²].
     pub yaw_err_rate: f64,
     /// Rate of a_y cosβ over the moving-mean window [m/s³] (∞ until it is full).
@@ -70,6 +79,11 @@ pub(super) struct Observation {
     pub calm: bool,
     /// Torque and steering are sent (after `wait_pid_s`).
     pub active: bool,
+    /// Longitudinal slip ω r / v_x − 1 of each wheel (FL, FR, RL, RR); NaN for a model that
+    /// reports no wheel speeds.
+    pub slip: [f64; 4],
+    /// The total torque sent after the previous sample [N·m].
+    pub torque: f64,
     fx_ext: f64,
     fz_ext: f64,
 }
@@ -92,12 +106,15 @@ impl Observation {
             ay_vf: n,
             prev_ay: None,
             yaw_err: n,
+            yaw_err_kin: n,
             yaw_err_rate: n,
             ay_rate: n,
             speed_err: n,
             settled: false,
             calm: false,
             active: false,
+            slip: [n; 4],
+            torque: n,
             fx_ext: n,
             fz_ext: n,
         }
@@ -115,10 +132,17 @@ pub(super) struct Plant<M> {
     window_v: Delay,
     window_ay: Delay,
     prev: Option<Previous>,
-    /// Steps taken so far (the index of the next sample).
+    /// Control periods taken so far (the index of the next sample).
     pub steps: u64,
+    /// Model steps taken so far (substeps included).
+    pub model_steps: u64,
     /// Feedforward force [N]: −m·a_x,0 + F_x,ext(start), fixed when the PID starts.
     ff_base: Option<f64>,
+    /// The total torque last sent [N·m].
+    torque: f64,
+    /// While set, this total torque is sent instead of the controller's (the settle check
+    /// holds the inputs fixed to tell the car's oscillation from the controller's).
+    frozen_torque: Option<f64>,
 }
 
 impl<M: VehicleModel> Plant<M> {
@@ -151,6 +175,7 @@ impl<M: VehicleModel> Plant<M> {
             inv_window_dt: 1.0 / (n_mean as f64 * dt),
             full_ext: wait_ext + n_ext_ramp,
             max_steps: s.steps(s.t_max_s),
+            substep_margin: s.substep_margin,
         };
         let n = n_mean as usize;
         Self {
@@ -170,7 +195,10 @@ impl<M: VehicleModel> Plant<M> {
             window_ay: Delay::new(n),
             prev: None,
             steps: 0,
+            model_steps: 0,
             ff_base: None,
+            torque: 0.0,
+            frozen_torque: None,
         }
     }
 
@@ -183,7 +211,9 @@ impl<M: VehicleModel> Plant<M> {
             pid: self.pid,
             prev: self.prev,
             steps: self.steps,
+            model_steps: self.model_steps,
             ff_base: self.ff_base,
+            torque: self.torque,
         }
     }
 
@@ -202,8 +232,21 @@ impl<M: VehicleModel> Plant<M> {
             window_ay: Delay::new(n),
             prev: saved.prev,
             steps: saved.steps,
+            model_steps: saved.model_steps,
             ff_base: saved.ff_base,
+            torque: saved.torque,
+            frozen_torque: None,
         }
+    }
+
+    /// Holds the total torque at `torque` (or gives it back to the controller with `None`).
+    pub fn freeze_torque(&mut self, torque: Option<f64>) {
+        self.frozen_torque = torque;
+    }
+
+    /// Scales the speed controller's gains by `factor` (the settle check's retry).
+    pub fn scale_pid(&mut self, factor: f64) {
+        self.pid = self.pid.scaled(factor);
     }
 
     /// Reads the model and updates the moving means; a non-finite or diverged model, or a
@@ -243,8 +286,8 @@ impl<M: VehicleModel> Plant<M> {
         let ay_vf = out.a_y_mps2 / (1.0 + q * q).sqrt();
 
         // Moving means over the samples [i − N, i): push the previous sample.
-        let (mut yaw_err, mut yaw_err_rate, mut ax_mean_valid, mut ax_mean) =
-            (0.0, 0.0, false, 0.0);
+        let (mut yaw_err, mut yaw_err_kin, mut yaw_err_rate, mut ax_mean_valid, mut ax_mean) =
+            (0.0, 0.0, 0.0, false, 0.0);
         let mut ay_rate = f64::INFINITY;
         if let Some(p) = self.prev {
             let old_err = self.mean_yaw_err.push(p.yaw_err);
@@ -254,7 +297,10 @@ impl<M: VehicleModel> Plant<M> {
                 self.mean_ax.push(p.ax);
             }
             if i > c.n_mean {
-                yaw_err = self.mean_yaw_err.mean().abs();
+                let signed = self.mean_yaw_err.mean();
+                yaw_err = signed.abs();
+                // mean(ψ̇ − a_y cosβ / v) − (a_y cosβ / v)·tan²β ≈ mean(ψ̇ − a_y / (v cosβ)).
+                yaw_err_kin = (signed - ay_vf / v * q * q).abs();
                 yaw_err_rate = (p.yaw_err - old_err).abs() * c.inv_window_dt;
                 ax_mean_valid = true;
                 ay_rate = (p.ay_vf - old_ay) * c.inv_window_dt;
@@ -275,6 +321,19 @@ impl<M: VehicleModel> Plant<M> {
         let within = |v_tol: f64, ax_tol: f64| {
             i > c.full_ext && speed_err.abs() < v_tol && ax_mean_valid && ax_mean.abs() < ax_tol
         };
+        let slip = match self.model.wheel_speeds_radps() {
+            Some(w) if out.v_x_mps > 1.0 => {
+                let (rf, rr) = c.radii;
+                let inv = 1.0 / out.v_x_mps;
+                [
+                    w[0] * rf * inv - 1.0,
+                    w[1] * rf * inv - 1.0,
+                    w[2] * rr * inv - 1.0,
+                    w[3] * rr * inv - 1.0,
+                ]
+            }
+            _ => [f64::NAN; 4],
+        };
         *o = Observation {
             i,
             out,
@@ -283,12 +342,15 @@ impl<M: VehicleModel> Plant<M> {
             ay_vf,
             prev_ay: self.prev.map(|p| p.ay),
             yaw_err,
+            yaw_err_kin,
             yaw_err_rate,
             ay_rate,
             speed_err,
             settled: within(s.settle_v_tol_mps, s.settle_ax_tol_mps2),
             calm: within(s.step_test_v_tol_mps, s.step_test_ax_tol_mps2),
             active: c.wait_pid == 0 || i > c.wait_pid,
+            slip,
+            torque: self.torque,
             fx_ext: ramp_in * c.fx_ext_full,
             fz_ext: ramp_in * c.fz_ext_full,
         };
@@ -296,7 +358,7 @@ impl<M: VehicleModel> Plant<M> {
     }
 
     /// Sends steering `delta` with the speed controller's torque, records the sample and
-    /// steps the model.
+    /// integrates the model over one control period.
     #[inline(always)]
     pub fn actuate(
         &mut self,
@@ -308,7 +370,9 @@ impl<M: VehicleModel> Plant<M> {
         record: Option<&mut Recorder<'_>>,
     ) {
         let c = &self.c;
-        let torque = if o.active {
+        let torque = if let Some(t) = self.frozen_torque {
+            t
+        } else if o.active {
             let bias = if s.pid_feedforward {
                 let base = *self
                     .ff_base
@@ -321,6 +385,7 @@ impl<M: VehicleModel> Plant<M> {
         } else {
             0.0
         };
+        self.torque = torque;
         let steer = if o.active { delta } else { 0.0 };
         let wheel_torque_nm = if s.brake_torque_per_wheel && torque < 0.0 {
             // The reference's split: each front wheel gets the front share of the whole
@@ -367,10 +432,46 @@ impl<M: VehicleModel> Plant<M> {
             ax: o.out.a_x_mps2,
             yaw_err: o.out.yaw_rate_radps - o.ay_vf / o.v,
         });
-        self.model.step(c.dt);
+        self.advance();
+    }
+
+    /// Integrates one control period: one model step, or as many equal substeps as the
+    /// model's stable step asks for (at most [`MAX_SUBSTEPS`]).
+    #[inline(always)]
+    fn advance(&mut self) {
+        let c = &self.c;
+        let n = if c.substep_margin > 0.0 {
+            let h = c.substep_margin * self.model.stable_step_s();
+            if h >= c.dt {
+                1
+            } else {
+                libm::ceil(c.dt / h).clamp(1.0, MAX_SUBSTEPS as f64) as u64
+            }
+        } else {
+            1
+        };
+        if n == 1 {
+            self.model.step(c.dt);
+        } else {
+            let h = c.dt / n as f64;
+            for _ in 0..n {
+                self.model.step(h);
+            }
+        }
         self.steps += 1;
+        self.model_steps += n;
     }
 }
+
+/// The work of a run: control periods and model steps (substeps included).
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Work {
+    pub periods: u64,
+    pub model_steps: u64,
+}
+
+/// Most substeps of one control period.
+pub(super) const MAX_SUBSTEPS: u64 = 64;
 
 /// A plant's state without its moving means (see [`Plant::save`]).
 #[derive(Clone, Debug)]
@@ -379,28 +480,27 @@ pub(super) struct Saved<M> {
     pid: SpeedPid,
     prev: Option<Previous>,
     steps: u64,
+    model_steps: u64,
     ff_base: Option<f64>,
+    torque: f64,
 }
 
 /// Where a series of samples is recorded, and how its time axis is laid.
 pub(super) struct Recorder<'a> {
     pub series: &'a mut TimeSeries,
-    /// Step index of the series' time origin.
+    /// Sample index of the series' time origin.
     pub i0: u64,
-    /// Time of that step [s].
+    /// Time of that sample [s].
     pub t0_s: f64,
 }
 
 impl<'a> Recorder<'a> {
-    /// A recorder whose samples are timed from step 0 (the main run).
-    pub fn new<M: VehicleModel>(series: &'a mut TimeSeries, model: &M) -> Self {
+    /// A recorder whose samples are timed from sample `i0` on, at `t0_s`, into a cleared
+    /// `series` named with `model`'s signals.
+    pub fn new<M: VehicleModel>(series: &'a mut TimeSeries, model: &M, i0: u64, t0_s: f64) -> Self {
         series.signal_names = model.signal_names().iter().map(|n| n.to_string()).collect();
         series.samples.clear();
         series.signals.clear();
-        Self {
-            series,
-            i0: 0,
-            t0_s: 0.0,
-        }
+        Self { series, i0, t0_s }
     }
 }

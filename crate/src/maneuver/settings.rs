@@ -225,6 +225,33 @@ pub struct ManeuverSettings {
     /// Settings of the held-steering tests of the stability search.
     #[serde(default)]
     pub hold: HoldSettings,
+    /// Each control period `dt_s` is integrated in equal substeps no longer than this share
+    /// of the step the model reports as the longest stable one in its current state
+    /// (`VehicleModel::stable_step_s`; the double-track model's wheel-spin/slip loop under
+    /// high load at low speed). gggv 1/3; 0 turns substeps off (the reference's fixed step).
+    #[serde(default = "substep_margin")]
+    pub substep_margin: f64,
+    /// A car that has not settled this long after its external forces are full [s] is
+    /// checked with its torque held fixed: if it keeps oscillating the point is infeasible
+    /// (the car cannot hold it), if the oscillation dies the controller is retried at a
+    /// quarter of its gains. A car still not calm this long after the gain test starts the
+    /// ramp anyway. gggv 10; 0 turns both off (the reference waits until `t_max_s`).
+    #[serde(default = "settle_max")]
+    pub settle_max_s: f64,
+    /// End a run as soon as a wheel locks or spins (slip ω r / v_x − 1 beyond ±0.5 for
+    /// 0.2 s) before the ramp: the car is beyond its braking or traction limit (gggv; a
+    /// model that reports no wheel speeds is never stopped so). The reference has no such
+    /// check.
+    #[serde(default = "yes")]
+    pub wheel_limits: bool,
+}
+
+fn settle_max() -> f64 {
+    10.0
+}
+
+fn substep_margin() -> f64 {
+    1.0 / 3.0
 }
 
 /// How the ramp's samples make the result.
@@ -284,6 +311,16 @@ pub struct HoldSettings {
     /// (its bottleneck); a fit more than this share above that bottleneck is not taken.
     #[serde(default = "fit_rel_tol")]
     pub fit_rel_tol: f64,
+    /// The fold fitted to the steady holds is the limit only where the best steady hold
+    /// lies at most this share of it below (so a held-steering check of the bracket confirms
+    /// the value); the search places holds towards the fold until then, and where it cannot,
+    /// the best steady hold is the limit.
+    #[serde(default = "verified_share")]
+    pub verified_share: f64,
+}
+
+fn verified_share() -> f64 {
+    0.005
 }
 
 fn fit_rel_tol() -> f64 {
@@ -305,6 +342,7 @@ impl Default for HoldSettings {
             max_holds: 16,
             fold_max_share: 0.04,
             fit_rel_tol: fit_rel_tol(),
+            verified_share: verified_share(),
         }
     }
 }
@@ -339,6 +377,9 @@ impl Default for ManeuverSettings {
             brake_torque_per_wheel: false,
             scoring: Scoring::LastStable,
             stability_search: true,
+            substep_margin: substep_margin(),
+            settle_max_s: settle_max(),
+            wheel_limits: true,
             ..Self::reference()
         }
     }
@@ -391,6 +432,9 @@ impl ManeuverSettings {
             clean_peak_yaw_err_radps: clean_peak(),
             stability_search: false,
             hold: HoldSettings::default(),
+            substep_margin: 0.0,
+            settle_max_s: 0.0,
+            wheel_limits: false,
         }
     }
 
@@ -459,6 +503,8 @@ impl ManeuverSettings {
         error::within("maneuver.t_max_s", self.t_max_s, 1.0, 3600.0)?;
         nn("diverged_accel_mps2", self.diverged_accel_mps2)?;
         nn("clean_peak_yaw_err_radps", self.clean_peak_yaw_err_radps)?;
+        error::within("maneuver.substep_margin", self.substep_margin, 0.0, 1.0)?;
+        nn("settle_max_s", self.settle_max_s)?;
         self.hold.validate()
     }
 
@@ -494,6 +540,12 @@ impl HoldSettings {
         p("max_s", self.max_s)?;
         p("ay_rel_tol", self.ay_rel_tol)?;
         p("delta_rel_tol", self.delta_rel_tol)?;
+        error::within(
+            "maneuver.hold.verified_share",
+            self.verified_share,
+            0.0,
+            0.1,
+        )?;
         error::within(
             "maneuver.hold.fold_max_share",
             self.fold_max_share,

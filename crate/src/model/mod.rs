@@ -144,10 +144,23 @@ pub trait VehicleModel: Clone {
     fn set_friction_scale(&mut self, _mu: f64) {}
     /// Sets the inputs for the following steps (zero-order hold).
     fn set_inputs(&mut self, inputs: &Inputs);
-    /// Advances the model by `dt_s` seconds.
+    /// Advances the model by `dt_s` seconds (one step of its integrator).
     fn step(&mut self, dt_s: f64);
+    /// The longest step [s] at which the model's integration stays stable in its current
+    /// state; the driver divides each control period into equal substeps of at most
+    /// `maneuver.substep_margin` times this. The default, ∞, never asks for substeps (a model
+    /// whose integration is stable at any step gggv allows).
+    fn stable_step_s(&mut self) -> f64 {
+        f64::INFINITY
+    }
     /// The outputs after the last step (or after `reset`).
     fn outputs(&self) -> Outputs;
+    /// The wheel speeds ω (FL, FR, RL, RR) [rad/s], for a model that has wheels: the driver
+    /// reads the wheels' slip from them to name a locked or spinning wheel. The default, `None`,
+    /// is a model without wheels.
+    fn wheel_speeds_radps(&self) -> Option<[f64; 4]> {
+        None
+    }
     /// Names (with units) of the extra signals [`VehicleModel::signals`] writes.
     fn signal_names(&self) -> &'static [&'static str] {
         &[]

@@ -32,7 +32,7 @@ pub use refine::Refinement;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::maneuver::{self, RunResult, Target, TimeSeries};
+use crate::maneuver::{self, Held, HeldSpec, RunResult, Target, TimeSeries};
 use crate::model::VehicleModel;
 use crate::registry::ModelVisitor;
 use crate::setup::{GridValues, Setup};
@@ -209,6 +209,7 @@ trait Runner: Send + Sync {
         cancel: Option<&AtomicBool>,
     ) -> RunResult;
     fn step_plainly(&self, v_mps: f64, dt_s: f64, steps: usize) -> crate::model::Outputs;
+    fn held(&self, setup: &Setup, target: &Target, spec: &HeldSpec, delta_rad: f64) -> Held;
     fn type_name(&self) -> &'static str;
 }
 
@@ -245,6 +246,17 @@ impl<M: VehicleModel + Clone + Send + Sync> Runner for Proto<M> {
             m.step(dt);
         }
         std::hint::black_box(m.outputs())
+    }
+
+    fn held(&self, setup: &Setup, target: &Target, spec: &HeldSpec, delta_rad: f64) -> Held {
+        maneuver::held_steering(
+            &self.0,
+            target,
+            &setup.maneuver,
+            &setup.drive,
+            spec,
+            delta_rad,
+        )
     }
 
     fn type_name(&self) -> &'static str {
@@ -285,6 +297,12 @@ impl PreparedModel {
         cancel: Option<&AtomicBool>,
     ) -> RunResult {
         self.0.run(setup, target, record, cancel)
+    }
+
+    /// A held-steering test of δ = `delta_rad` from straight running at `target`
+    /// ([`maneuver::held_steering`]).
+    pub fn held(&self, setup: &Setup, target: &Target, spec: &HeldSpec, delta_rad: f64) -> Held {
+        self.0.held(setup, target, spec, delta_rad)
     }
 
     /// Steps a fresh copy `steps` times by `dt_s` from straight driving at the target's speed

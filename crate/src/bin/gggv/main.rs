@@ -2,6 +2,7 @@
 
 mod bench;
 mod cpu;
+mod verify;
 
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
@@ -40,6 +41,10 @@ enum Command {
     Bench(BenchArgs),
     /// Write planner formats from the gggv.json of an earlier sweep.
     Export(ExportArgs),
+    /// Check every feasible run of a saved sweep (DIR or DIR/gggv.json) by held-steering
+    /// tests from straight running, independent of the stability search; writes
+    /// DIR/verify.csv and exits with 1 on any disagreement.
+    Verify(verify::VerifyArgs),
     /// Join the parts of a sharded sweep (`gggv sweep --shard I/N`) into DIR/gggv.csv and
     /// DIR/gggv.json: the same bytes as the unsharded sweep.
     Merge(MergeArgs),
@@ -225,6 +230,11 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench::run(a.json),
         Command::Export(a) => cmd_export(a),
         Command::Merge(a) => cmd_merge(a),
+        Command::Verify(a) => match verify::run(a) {
+            Ok(true) => Ok(()),
+            Ok(false) => return ExitCode::from(1),
+            Err(e) => Err(e),
+        },
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -34,6 +34,13 @@ impl WheelTorqueDrivetrain {
         }
     }
 
+    /// The spin inertia of each wheel at wheel speeds ω, the low-speed extra included [kg m²].
+    pub fn effective_inertia_kgm2(&self, omega: &[f64; 4]) -> [f64; 4] {
+        let mean = 0.25 * (omega[0] + omega[1] + omega[2] + omega[3]);
+        let i_low = max(0.0, self.low_speed_kgm2 * (1.0 - mean / 20.0));
+        self.inertia_kgm2.map(|i| i + i_low)
+    }
+
     /// ω̇ per wheel from the current ω, the input torques and the load torques (spec §3).
     #[inline(always)]
     pub fn derivative(&self, omega: &[f64; 4], t_in: &[f64; 4], t_load: &[f64; 4]) -> [f64; 4] {

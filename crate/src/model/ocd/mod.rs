@@ -112,12 +112,15 @@ trait DynOcd: std::fmt::Debug + Send + Sync {
     fn set_external(&mut self, ext: &ExternalInfluences);
     fn reset_to_state(&mut self, x: &State);
     fn reset_to_params(&mut self);
+    fn derivative(&self, x: &State) -> State;
     fn mass_kg(&self) -> f64;
     fn rolling_radii_m(&self) -> (f64, f64);
     fn reset(&mut self, initial: &InitialState);
     fn set_friction_scale(&mut self, mu: f64);
     fn set_inputs(&mut self, inputs: &Inputs);
     fn step(&mut self, dt_s: f64);
+    fn stable_step_s(&mut self) -> f64;
+    fn wheel_speeds_radps(&self) -> Option<[f64; 4]>;
     fn outputs(&self) -> Outputs;
     fn signals(&self, out: &mut [f64]);
 }
@@ -153,6 +156,9 @@ impl<T: TireModel, A: AeroModel> DynOcd for Ocd<T, A> {
     fn reset_to_params(&mut self) {
         Ocd::reset_to_params(self)
     }
+    fn derivative(&self, x: &State) -> State {
+        Ocd::derivative(self, x)
+    }
     fn mass_kg(&self) -> f64 {
         VehicleModel::mass_kg(self)
     }
@@ -170,6 +176,12 @@ impl<T: TireModel, A: AeroModel> DynOcd for Ocd<T, A> {
     }
     fn step(&mut self, dt_s: f64) {
         VehicleModel::step(self, dt_s)
+    }
+    fn stable_step_s(&mut self) -> f64 {
+        VehicleModel::stable_step_s(self)
+    }
+    fn wheel_speeds_radps(&self) -> Option<[f64; 4]> {
+        VehicleModel::wheel_speeds_radps(self)
     }
     fn outputs(&self) -> Outputs {
         VehicleModel::outputs(self)
@@ -253,6 +265,12 @@ impl OcdModel {
     pub fn reset_to_params(&mut self) {
         self.0.reset_to_params()
     }
+
+    /// The continuous right-hand side f(x) under the current inputs, without the wheel-speed
+    /// lag ([`Ocd::derivative`]).
+    pub fn derivative(&self, x: &State) -> State {
+        self.0.derivative(x)
+    }
 }
 
 /// Names of the inspection signals of [`Ocd`] (stage-6 values unless noted).
@@ -316,6 +334,14 @@ impl VehicleModel for OcdModel {
 
     fn step(&mut self, dt_s: f64) {
         self.0.step(dt_s)
+    }
+
+    fn stable_step_s(&mut self) -> f64 {
+        self.0.stable_step_s()
+    }
+
+    fn wheel_speeds_radps(&self) -> Option<[f64; 4]> {
+        self.0.wheel_speeds_radps()
     }
 
     fn outputs(&self) -> Outputs {

@@ -43,6 +43,30 @@ pub struct Ocd<T: TireModel, A: AeroModel> {
     /// The tires a friction scale μ applies to.
     friction_axles: FrictionAxles,
     report: Report,
+    /// The last estimate of the stable step ([`VehicleModel::stable_step_s`]).
+    stable_step: StableStep,
+}
+
+/// The wheel-mode stability limit of the step, with the loads and speed it was computed at
+/// (it is recomputed when they move by more than [`StableStep::REUSE_SHARE`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct StableStep {
+    fz_n: [f64; 4],
+    v_x_mps: f64,
+    lambda: [f64; 4],
+    h_s: f64,
+}
+
+impl StableStep {
+    /// Loads and speed may move by this share before the limit is computed again.
+    const REUSE_SHARE: f64 = 0.02;
+
+    fn still_holds(&self, fz: &[f64; 4], v_x: f64, lambda: &[f64; 4]) -> bool {
+        let near = |a: f64, b: f64| (a - b).abs() <= Self::REUSE_SHARE * b.abs();
+        self.h_s > 0.0
+            && near(v_x, self.v_x_mps)
+            && (0..4).all(|i| near(fz[i], self.fz_n[i]) && lambda[i] == self.lambda[i])
+    }
 }
 
 impl<T: TireModel, A: AeroModel> Ocd<T, A> {
@@ -60,6 +84,7 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
             external: ExternalInfluences::default(),
             friction_axles: FrictionAxles::Both,
             report: Report::default(),
+            stable_step: StableStep::default(),
         };
         model.reset_to_params();
         model
@@ -116,6 +141,28 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
             steering_state_rad: x[DELTA],
             steering_wheel_angle_rad: self.steering.front_wheel_angle(x[DELTA]),
         };
+    }
+
+    /// The continuous right-hand side ẋ = f(x) under the current inputs, with the wheel
+    /// speeds the dynamics sees equal to the ω of `x` (no one-evaluation lag, spec §1.4):
+    /// the model's equations themselves, for steady-state solves and their Jacobians. The
+    /// model's state and its reports are not touched.
+    pub fn derivative(&self, x: &State) -> State {
+        let mut dx = State::zeros();
+        let delta = x[DELTA];
+        dx[DELTA] = self.steering.derivative(delta, self.steering_request_rad);
+        let wheel_angle = self.steering.front_wheel_angle(delta);
+        let omega = [x[OMEGA], x[OMEGA + 1], x[OMEGA + 2], x[OMEGA + 3]];
+        let mut report = StageReport::default();
+        self.dynamics
+            .eval(x, wheel_angle, &omega, &self.external, &mut dx, &mut report);
+        let d_omega =
+            self.drivetrain
+                .derivative(&omega, &self.wheel_torque_nm, &report.load_torque_nm);
+        for i in 0..4 {
+            dx[OMEGA + i] = d_omega[i];
+        }
+        dx
     }
 
     /// Puts the model into the file's `initial_state.*`.
@@ -233,6 +280,51 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
             report.steering_wheel_angle_rad = wheel_angle;
             dx
         });
+    }
+
+    /// The wheel-spin/slip loop is what limits the step (spec §8.8). Linearised at the
+    /// wheel's load F_z and speed v (relaxation T_x = 0.3 m / clamp(v, 10, 100), target slip
+    /// (r ω − v)/max(3, v), slip stiffness K = ∂F_x/∂κ at κ = 0), each wheel is a damped
+    /// oscillator λ² + 2σλ + ω₀² = 0 with σ = 1/(2 T_x) and
+    /// ω₀² = r² K / (I T_x max(3, v)). The one-evaluation lag of the wheel speeds (spec §1.4)
+    /// feeds energy into it: with it the 6-stage step of size h grows the oscillation by about
+    /// 0.17 h ω₀² per second, so it is stable for h < 6 σ / ω₀² (measured on MF52 at
+    /// v = 10…40 m/s, g̃ = 9.81…34.3 m/s²: stable at 1 ms and unstable at 2 ms at v = 10,
+    /// g̃ = 34.3, where ω₀ = 250 rad/s and σ = 17 s⁻¹; stable at 2 ms and unstable at 4 ms
+    /// at v = 20, g̃ = 34.3). Overdamped wheels (σ > ω₀) are far inside the stable region at
+    /// any step gggv allows.
+    fn stable_step_s(&mut self) -> f64 {
+        let d = &self.report.dynamics;
+        let (fz, v_x, lambda) = (d.fz_n, d.v_x_mps, self.external.lambda_mue);
+        if self.stable_step.still_holds(&fz, v_x, &lambda) {
+            return self.stable_step.h_s;
+        }
+        let c = self.dynamics.constants();
+        let inertia = self.drivetrain.effective_inertia_kgm2(&self.report.wheel_speed_radps);
+        let speed = v_x.abs().clamp(10.0, 100.0);
+        let t_x = 0.3 / speed;
+        let sigma = 0.5 / t_x;
+        let mut h = f64::INFINITY;
+        for i in 0..4 {
+            let k = lambda[i].abs() * self.dynamics.slip_stiffness_n(i, fz[i]);
+            let r = c.radius_m[i];
+            let w2 = r * r * k / (inertia[i] * t_x * v_x.max(3.0));
+            if w2 > sigma * sigma {
+                h = h.min(6.0 * sigma / w2);
+            }
+        }
+        self.stable_step = StableStep {
+            fz_n: fz,
+            v_x_mps: v_x,
+            lambda,
+            h_s: h,
+        };
+        h
+    }
+
+    /// The stage-6 wheel speeds (spec §4.11).
+    fn wheel_speeds_radps(&self) -> Option<[f64; 4]> {
+        Some(self.report.wheel_speed_radps)
     }
 
     /// The stage-6 values (spec §4.11).

@@ -8,10 +8,11 @@ use strum::EnumCount;
 
 use super::{draw_error, extent, finite_range, padded, DrawResult, Mapping};
 
-/// Shading of each phase code, in [`Phase`] order (settle, step test, step return, wait,
-/// ramp, stopped, hold): one per phase, so a new phase needs its colour here.
+/// Shading of each phase code, in [`Phase`] order (settle, settle check, step test, step
+/// return, wait, ramp, stopped, hold): one per phase, so a new phase needs its colour here.
 const PHASE_COLORS: [RGBColor; Phase::COUNT] = [
     RGBColor(238, 238, 238),
+    RGBColor(250, 225, 235),
     RGBColor(255, 236, 200),
     RGBColor(255, 245, 225),
     RGBColor(225, 240, 255),

@@ -74,6 +74,15 @@ impl<T: TireModel, A: AeroModel> DoubleTrack<T, A> {
         &self.c
     }
 
+    /// The longitudinal slip stiffness ∂F_x/∂κ of wheel `i`'s tire at κ = 0, α = 0 under
+    /// load `fz_n` [N per unit slip] (before λ), by a central difference over κ = ±1e-4.
+    pub fn slip_stiffness_n(&self, i: usize, fz_n: f64) -> f64 {
+        let dk = 1e-4;
+        let tire = &self.tires[i];
+        let fz = fz_n.max(0.001);
+        (tire.forces(dk, 0.0, fz)[0] - tire.forces(-dk, 0.0, fz)[0]) / (2.0 * dk)
+    }
+
     /// Evaluates the 28 vehicle-dynamics derivatives of `x` into `dx[0..28]` (spec §4).
     ///
     /// `delta_front_rad` is the front road-wheel angle (the rear wheels are not steered),

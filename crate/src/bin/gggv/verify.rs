@@ -1,0 +1,89 @@
+//! `gggv verify DIR`: the held-steering check of every feasible run of a saved sweep.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use gggv::export;
+use gggv::maneuver::HeldSpec;
+use gggv::verify;
+
+/// Arguments of `gggv verify`.
+#[derive(Args)]
+pub struct VerifyArgs {
+    /// The folder of an earlier sweep (its gggv.json), or the gggv.json itself.
+    result: PathBuf,
+    /// Worker threads (default: all cores). The check does not depend on it.
+    #[arg(long, value_name = "N", value_parser = super::threads)]
+    threads: Option<usize>,
+}
+
+/// Runs the check, prints the table and writes verify.csv beside the gggv.json. `Ok(false)`
+/// when any run disagrees.
+pub fn run(a: VerifyArgs) -> Result<bool, String> {
+    let path = if a.result.is_dir() {
+        a.result.join("gggv.json")
+    } else {
+        a.result.clone()
+    };
+    let dir = path
+        .parent()
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("."));
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let result = export::from_json(&text, &path.display().to_string()).map_err(super::err)?;
+    let spec = HeldSpec::default();
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} held tests  {elapsed} elapsed, ~{eta} left",
+        )
+        .expect("a valid template"),
+    );
+    let progress = |done: usize, total: usize| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| format!("cannot start the thread pool: {e}"))?;
+    let checks = pool
+        .install(|| verify::verify(&result, &spec, &progress))
+        .map_err(super::err)?;
+    bar.finish_and_clear();
+    println!(
+        "{:>8} {:>5} {:>6} {:>8} {:<10} {:>10} {:>10} {:>8}  verdict",
+        "g̃", "μ", "v", "a_x", "status", "reported", "held", "diff"
+    );
+    for c in &checks {
+        let r = &result.runs[c.run];
+        let t = &r.target;
+        println!(
+            "{:>8} {:>5} {:>6} {:>8} {:<10} {:>10.4} {:>10} {:>8}  {}",
+            t.gz_mps2,
+            t.mu,
+            t.v_mps,
+            t.ax_mps2,
+            r.status.as_str(),
+            c.reported_ay_vf_mps2,
+            c.held_ay_vf_mps2
+                .map_or("-".to_string(), |v| format!("{v:.4}")),
+            c.difference
+                .map_or("-".to_string(), |d| format!("{:+.2}%", 100.0 * d)),
+            c.verdict
+        );
+    }
+    let bad = checks.iter().filter(|c| !c.agrees).count();
+    let out = dir.join("verify.csv");
+    std::fs::write(&out, verify::to_csv(&result, &checks))
+        .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+    println!(
+        "{} feasible runs checked: {} agree, {} disagree; wrote {}",
+        checks.len(),
+        checks.len() - bad,
+        bad,
+        out.display()
+    );
+    Ok(bad == 0)
+}

@@ -1,0 +1,199 @@
+//! A held-steering test from straight running, for checking a result from outside the
+//! stability search (`gggv verify`): the car settles as in a run (external forces, speed
+//! controller), then δ rises linearly to the held value and stays; the test reports how much
+//! a_y cosβ and β still moved over its last stretch. It shares the plant and the stepping
+//! loop with the runs, none of the search's rules.
+
+use serde::{Deserialize, Serialize};
+
+use super::drive::{drive, Control, Ctx, Driver};
+use super::plant::{Observation, Plant};
+use super::search::ay_corr;
+use super::{DriveSettings, ManeuverSettings, Phase, StopReason, Target};
+use crate::model::VehicleModel;
+
+/// How a held-steering test is run and judged.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HeldSpec {
+    /// δ rises linearly from 0 to the held value over this time [s].
+    pub raise_s: f64,
+    /// Then it is held this long [s].
+    pub hold_s: f64,
+    /// Steadiness is judged over the last this long [s].
+    pub window_s: f64,
+    /// Steady when a_y cosβ moved less than this over the window [m/s²] …
+    pub ay_tol_mps2: f64,
+    /// … and β less than this [rad].
+    pub beta_tol_rad: f64,
+    /// Longest wait for the car to settle before the steering rises [s].
+    pub settle_max_s: f64,
+}
+
+impl Default for HeldSpec {
+    /// The planner-grid issue's check: 4 s rise, 60 s hold, judged over the last 15 s with
+    /// 0.005 m/s² and 5e-4 rad.
+    fn default() -> Self {
+        Self {
+            raise_s: 4.0,
+            hold_s: 60.0,
+            window_s: 15.0,
+            ay_tol_mps2: 0.005,
+            beta_tol_rad: 5e-4,
+            settle_max_s: 60.0,
+        }
+    }
+}
+
+impl HeldSpec {
+    /// This spec with δ = `delta_rad` raised no faster than `rate_radps` (a run's ramp
+    /// rate, where known): the rise takes the longer of `raise_s` and δ / rate.
+    pub fn at_rate(&self, delta_rad: f64, rate_radps: Option<f64>) -> Self {
+        let slow = rate_radps
+            .filter(|r| r.is_finite() && *r > 0.0)
+            .map_or(0.0, |r| delta_rad.abs() / r);
+        Self {
+            raise_s: self.raise_s.max(slow),
+            ..*self
+        }
+    }
+}
+
+/// What a held-steering test found.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Held {
+    /// The held steering angle [rad].
+    pub delta_rad: f64,
+    /// The car settled before the steering rose.
+    pub settled: bool,
+    /// a_y cosβ and β moved less than the tolerances over the window, and the car kept its
+    /// speed.
+    pub steady: bool,
+    /// a_y cosβ at the last sample [m/s²].
+    pub ay_vf_mps2: f64,
+    /// a_y,corr at the last sample [m/s²].
+    pub ay_corr_mps2: f64,
+    /// β at the last sample [rad].
+    pub beta_rad: f64,
+    /// Range of a_y cosβ over the window [m/s²].
+    pub ay_range_mps2: f64,
+    /// Range of β over the window [rad].
+    pub beta_range_rad: f64,
+    /// Model steps of the test.
+    pub steps: u64,
+}
+
+/// The test as a [`Driver`].
+struct HeldDriver<'a> {
+    spec: &'a HeldSpec,
+    s: &'a ManeuverSettings,
+    delta: f64,
+    /// The sample the steering started rising at, once settled.
+    start: Option<u64>,
+    ay: (f64, f64),
+    beta: (f64, f64),
+}
+
+/// How the test ended: settled, kept its speed, last sample.
+struct HeldEnd {
+    settled: bool,
+    kept: bool,
+    last: Observation,
+}
+
+impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
+    type Output = HeldEnd;
+
+    fn phase(&self) -> Phase {
+        if self.start.is_some() {
+            Phase::Hold
+        } else {
+            Phase::Settle
+        }
+    }
+
+    fn sample(&mut self, o: &Observation, _plant: &mut Plant<M>) -> Control<HeldEnd> {
+        let s = self.s;
+        let end = |settled, kept| Control::Done(HeldEnd { settled, kept, last: *o });
+        if o.active && o.speed_err.abs() > s.speed_loss_mps {
+            return end(self.start.is_some(), false);
+        }
+        let Some(start) = self.start else {
+            if o.settled {
+                self.start = Some(o.i);
+                return self.sample(o, _plant);
+            }
+            if o.i as f64 * s.dt_s > self.spec.settle_max_s {
+                return end(false, true);
+            }
+            return Control::Steer(0.0);
+        };
+        let t = (o.i - start) as f64 * s.dt_s;
+        let total = self.spec.raise_s + self.spec.hold_s;
+        if t >= total - self.spec.window_s {
+            let beta = libm::atan(o.q);
+            self.ay = (self.ay.0.min(o.ay_vf), self.ay.1.max(o.ay_vf));
+            self.beta = (self.beta.0.min(beta), self.beta.1.max(beta));
+        }
+        if t >= total {
+            return end(true, true);
+        }
+        let share = if self.spec.raise_s > 0.0 {
+            ((t + s.dt_s) / self.spec.raise_s).min(1.0)
+        } else {
+            1.0
+        };
+        Control::Steer(self.delta * share)
+    }
+
+    fn interrupted(&mut self, _reason: StopReason, last: &Observation) -> HeldEnd {
+        HeldEnd {
+            settled: self.start.is_some(),
+            kept: false,
+            last: *last,
+        }
+    }
+}
+
+/// Holds δ = `delta_rad` on `model` at `target` from straight running (see the module).
+pub fn held_steering<M: VehicleModel>(
+    model: &M,
+    target: &Target,
+    s: &ManeuverSettings,
+    drive_settings: &DriveSettings,
+    spec: &HeldSpec,
+    delta_rad: f64,
+) -> Held {
+    let cx = Ctx {
+        s,
+        drive: drive_settings,
+        ax_target: target.ax_mps2,
+        ramp_rate: 0.0,
+        cancel: None,
+    };
+    let mut plant = Plant::new(model.clone(), target, s);
+    let mut d = HeldDriver {
+        spec,
+        s,
+        delta: delta_rad,
+        start: None,
+        ay: (f64::INFINITY, f64::NEG_INFINITY),
+        beta: (f64::INFINITY, f64::NEG_INFINITY),
+    };
+    let end = drive(&mut plant, &mut d, &cx, None);
+    let (ay_range, beta_range) = (d.ay.1 - d.ay.0, d.beta.1 - d.beta.0);
+    let last = end.last;
+    Held {
+        delta_rad,
+        settled: end.settled,
+        steady: end.settled
+            && end.kept
+            && ay_range < spec.ay_tol_mps2
+            && beta_range < spec.beta_tol_rad,
+        ay_vf_mps2: last.ay_vf,
+        ay_corr_mps2: ay_corr(last.ay_vf, last.q, target.ax_mps2),
+        beta_rad: libm::atan(last.q),
+        ay_range_mps2: ay_range,
+        beta_range_rad: beta_range,
+        steps: plant.model_steps,
+    }
+}

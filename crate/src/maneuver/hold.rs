@@ -1,0 +1,236 @@
+//! One held-steering test of the stability search: from a saved state the steering moves to
+//! δ and stays; block means of a_y cosβ, β and the yaw rate decide whether the car holds δ
+//! (steady) or moves away from the state it started in (leaving).
+//!
+//! A rate alone cannot decide: it is zero at the turning point of a diverging trajectory.
+//! And a change that grows is not yet a departure: the transient of a stable state can grow
+//! for a while (the speed loop recovering the drag the steering added, heave and pitch
+//! settling) before it decays. A hold is leaving only when the car has moved far from where
+//! it started (β, the yaw error, a jump or a doubling of a_y, the speed) or when the changes
+//! of the block means grow geometrically for [`GROWTH_BLOCKS`] blocks in a row, each at least
+//! [`GROWTH_RATIO`] times the one before: the signature of an unstable mode, which a decaying
+//! transient of the speed loop, heave or pitch does not have.
+
+use serde::{Deserialize, Serialize};
+
+use super::drive::{Control, Ctx, Driver};
+use super::plant::{Observation, Plant};
+use super::search::ay_corr;
+use super::steady::Trend;
+use super::{Phase, StopReason};
+use crate::model::VehicleModel;
+
+/// How a held-steering test ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// a_y cosβ, β and the yaw rate stopped moving: the car holds this δ.
+    Steady,
+    /// The car left the state it started in: it spun, drifted away or jumped to another
+    /// state (β or a_y moved far, the yaw error passed its limit, the changes grew
+    /// geometrically, the speed was lost or the simulation diverged).
+    Leaving,
+    /// Neither within `hold.max_s`; counted as not steady.
+    Undecided,
+}
+
+/// One held-steering test.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HoldTest {
+    /// The held steering angle δ [rad].
+    pub delta_rad: f64,
+    /// How the hold ended.
+    pub verdict: Verdict,
+    /// a_y,corr = a_y cosβ − a_x sinβ at the hold's last sample [m/s²].
+    pub ay_corr_mps2: f64,
+    /// a_y cosβ at the last sample [m/s²].
+    pub ay_vf_mps2: f64,
+    /// Body a_y at the last sample [m/s²].
+    pub ay_body_mps2: f64,
+    /// β at the last sample [rad].
+    pub beta_rad: f64,
+    /// Time the steering was held, the move to δ included [s].
+    pub held_s: f64,
+    /// Model steps of the hold.
+    pub steps: u64,
+    /// A leaving hold that passed a bottleneck (its changes shrank to a minimum, then grew):
+    /// a_y cosβ at the slowest block [m/s²]. Just above a fold the car lingers at the fold's
+    /// a_y before it leaves, so this estimates the fold value from above the fold.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bottleneck_ay_vf_mps2: Option<f64>,
+}
+
+/// Blocks in a row whose change must grow before a hold counts as leaving.
+pub(super) const GROWTH_BLOCKS: u32 = 4;
+/// Each of those changes is at least this many times the one before.
+pub(super) const GROWTH_RATIO: f64 = 1.1;
+
+/// The held-steering test as a [`Driver`]: the steering moves linearly from `delta_start`
+/// to `delta` over `move_s`, then stays.
+pub(super) struct Hold<'a> {
+    cx: &'a Ctx<'a>,
+    delta_start: f64,
+    delta: f64,
+    n_move: u64,
+    n_max: u64,
+    k: u64,
+    t_ay: Trend,
+    t_beta: Trend,
+    t_yaw: Trend,
+    /// Blocks in a row whose change of a_y cosβ or β grew by [`GROWTH_RATIO`].
+    growth: u32,
+    /// (a_y cosβ, β) at the start.
+    origin: Option<(f64, f64)>,
+    a_peak: f64,
+    /// (|change|, block mean, block) of the slowest block after the move.
+    slowest: Option<(f64, f64, u64)>,
+}
+
+/// How a hold ended, with its last sample.
+pub(super) struct HoldEnd {
+    pub verdict: Verdict,
+    pub last: Observation,
+}
+
+impl<'a> Hold<'a> {
+    pub fn new(cx: &'a Ctx<'a>, delta_start: f64, delta: f64, move_s: f64) -> Self {
+        let s = cx.s;
+        let h = &s.hold;
+        let n_move = s.steps(move_s);
+        let block = s.steps(h.block_s).max(1);
+        Self {
+            cx,
+            delta_start,
+            delta,
+            n_move,
+            n_max: n_move + s.steps(h.max_s).max(1),
+            k: 0,
+            t_ay: Trend::new(block),
+            t_beta: Trend::new(block),
+            t_yaw: Trend::new(block),
+            growth: 0,
+            origin: None,
+            a_peak: f64::MIN,
+            slowest: None,
+        }
+    }
+
+    /// The bottleneck a_y cosβ of a leaving hold: the slowest block neither the first nor
+    /// the last, slow on the scale of the steady tolerance.
+    fn bottleneck(&self, verdict: Verdict) -> Option<f64> {
+        let tol = self.cx.s.hold.ay_tol_mps2;
+        self.slowest
+            .filter(|&(d, _, b)| {
+                verdict == Verdict::Leaving && b > 3 && b + 1 < self.t_ay.blocks() && d < 5.0 * tol
+            })
+            .map(|(_, a, _)| a)
+    }
+
+    /// Runs the test on `plant` (which it advances) and returns it with tan β at its end.
+    pub fn run<M: VehicleModel>(
+        mut self,
+        plant: &mut Plant<M>,
+        record: Option<&mut super::plant::Recorder<'_>>,
+    ) -> Result<(HoldTest, f64), StopReason> {
+        let (i0, m0) = (plant.steps, plant.model_steps);
+        let cx = self.cx;
+        let end = super::drive::drive(plant, &mut self, cx, record)?;
+        let last = end.last;
+        let test = HoldTest {
+            delta_rad: self.delta,
+            verdict: end.verdict,
+            bottleneck_ay_vf_mps2: self.bottleneck(end.verdict),
+            ay_corr_mps2: ay_corr(last.ay_vf, last.q, cx.ax_target),
+            ay_vf_mps2: last.ay_vf,
+            ay_body_mps2: last.out.a_y_mps2,
+            beta_rad: libm::atan(last.q),
+            held_s: (plant.steps - i0) as f64 * cx.s.dt_s,
+            steps: plant.model_steps - m0,
+        };
+        Ok((test, last.q))
+    }
+
+    /// Whether a block's changes grew by [`GROWTH_RATIO`] over the one before, in the same
+    /// direction, and above a fifth of `tol`.
+    fn grew(t: &Trend, tol: f64) -> bool {
+        let (d1, d2) = t.changes();
+        t.ready() && d2.abs() > 0.2 * tol && d1 * d2 > 0.0 && d2.abs() > GROWTH_RATIO * d1.abs()
+    }
+}
+
+impl<M: VehicleModel> Driver<M> for Hold<'_> {
+    type Output = Result<HoldEnd, StopReason>;
+
+    fn phase(&self) -> Phase {
+        Phase::Hold
+    }
+
+    fn sample(&mut self, o: &Observation, _plant: &mut Plant<M>) -> Control<Self::Output> {
+        let s = self.cx.s;
+        let h = &s.hold;
+        let done = |verdict| Control::Done(Ok(HoldEnd { verdict, last: *o }));
+        let beta = libm::atan(o.q);
+        let (a0, b0) = *self.origin.get_or_insert((o.ay_vf, beta));
+        self.a_peak = self.a_peak.max(o.ay_vf);
+        // A saved ramp state lags the steady state, so a_y may rise a good deal on its way
+        // there; a fall from the hold's own peak, or a doubling, is a jump or a spin.
+        let far = o.yaw_err_kin > s.yaw_err_max
+            || (beta - b0).abs() > h.leave_beta_rad
+            || self.a_peak - o.ay_vf > h.leave_ay_share * self.a_peak.abs().max(1.0)
+            || o.ay_vf - a0 > a0.abs().max(1.0)
+            || (o.active && o.speed_err.abs() > s.speed_loss_mps);
+        if far {
+            return done(Verdict::Leaving);
+        }
+        let k = self.k;
+        if k >= self.n_move {
+            self.t_beta.push(beta);
+            self.t_yaw.push(o.out.yaw_rate_radps);
+            if self.t_ay.push(o.ay_vf) {
+                if self.t_ay.ready() {
+                    let d = self.t_ay.changes().1.abs();
+                    if self.slowest.is_none_or(|(m, _, _)| d < m) {
+                        self.slowest = Some((d, self.t_ay.last(), self.t_ay.blocks()));
+                    }
+                }
+                // The yaw rate must stop moving as a_y does: ψ̇ = a_y / v at steady state.
+                let yaw_tol = h.ay_tol_mps2 / o.v.max(1.0);
+                if self.t_ay.steady(h.ay_tol_mps2)
+                    && self.t_beta.steady(h.beta_tol_rad)
+                    && self.t_yaw.steady(yaw_tol)
+                    && o.yaw_err_kin < s.clean_peak_yaw_err_radps
+                {
+                    return done(Verdict::Steady);
+                }
+                let growing = Self::grew(&self.t_ay, h.ay_tol_mps2)
+                    || Self::grew(&self.t_beta, h.beta_tol_rad);
+                self.growth = if growing { self.growth + 1 } else { 0 };
+                if self.growth >= GROWTH_BLOCKS {
+                    return done(Verdict::Leaving);
+                }
+            }
+        }
+        if k >= self.n_max {
+            return done(Verdict::Undecided);
+        }
+        let d = if k + 1 >= self.n_move || self.n_move == 0 {
+            self.delta
+        } else {
+            self.delta_start
+                + (self.delta - self.delta_start) * ((k + 1) as f64 / self.n_move as f64)
+        };
+        self.k += 1;
+        Control::Steer(d)
+    }
+
+    fn interrupted(&mut self, reason: StopReason, last: &Observation) -> Self::Output {
+        match reason {
+            StopReason::Cancelled => Err(StopReason::Cancelled),
+            // A model that diverges under the held steering has left its state.
+            _ => Ok(HoldEnd {
+                verdict: Verdict::Leaving,
+                last: *last,
+            }),
+        }
+    }
+}

@@ -1,0 +1,231 @@
+//! `gggv verify`: an independent check of every feasible run of a saved sweep.
+//!
+//! Each run is checked by held-steering tests from the settled straight-running state
+//! ([`maneuver::held_steering`]: δ raised to the held value in 4 s, or at the run's own ramp
+//! rate δ̇ where that is slower, held 60 s, steady when over the last 15 s a_y cosβ moves
+//! less than 0.005 m/s² and β less than 5e-4 rad), a code path that shares the plant with the
+//! runs but none of the stability search's rules. The slower raise is the planner's "steering
+//! slowly": near a fold the basin of a steady state is small, and a 4 s raise can throw the
+//! car out of a state it holds when steered there at the ramp's rate (MF52, v = 50 m/s,
+//! a_x = 3 m/s², δ = 0.04726 rad: a 4 s raise spins, a 12 s raise holds a_y cosβ = 12.93
+//! m/s² for 120 s).
+//!
+//! The checks:
+//!
+//! - a limit from the stability search: the largest steady δ of its bracket must be steady,
+//!   the smallest not-steady δ must not hold the branch (steady with at least the grip of
+//!   the largest steady δ, less [`AY_SHARE`]; a steady state of much less grip there is
+//!   another state the car jumped to), and the steady a_y cosβ must be within [`AY_SHARE`]
+//!   of the reported one;
+//! - a limit from the ramp (an understeer peak): a held scan at 0.9, 1 and 1.1 times the
+//!   limit's δ; the largest steady a_y cosβ of the scan must be within [`AY_SHARE`] of the
+//!   reported one.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::Result;
+use crate::maneuver::{Held, HeldSpec, LimitMethod, RunResult};
+use crate::sweep::{PreparedModel, SweepResult};
+
+/// The largest relative difference of the held a_y cosβ from the reported one.
+pub const AY_SHARE: f64 = 0.01;
+
+/// The scan around a ramp's peak, in multiples of its δ.
+const PEAK_SCAN: [f64; 3] = [0.9, 1.0, 1.1];
+
+/// One held test a run's check needs: which run, which δ, in which role.
+#[derive(Clone, Copy, Debug)]
+struct Task {
+    run: usize,
+    role: Role,
+    delta_rad: f64,
+}
+
+/// What a held test checks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Role {
+    /// The largest steady δ of the search's bracket: must be steady.
+    Steady,
+    /// The smallest not-steady δ: must not be steady.
+    NotSteady,
+    /// A point of the scan around a ramp's peak.
+    Scan,
+}
+
+/// The check of one run.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunCheck {
+    /// Index of the run in the result.
+    pub run: usize,
+    /// Whether the check agrees with the run.
+    pub agrees: bool,
+    /// The check in words: "agrees", or what disagreed.
+    pub verdict: String,
+    /// The reported a_y cosβ [m/s²].
+    pub reported_ay_vf_mps2: f64,
+    /// The held steady a_y cosβ the check compares with [m/s²], if any hold was steady.
+    pub held_ay_vf_mps2: Option<f64>,
+    /// (held − reported) / reported.
+    pub difference: Option<f64>,
+    /// The held tests, in the order of the check.
+    pub holds: Vec<Held>,
+}
+
+/// The held tests of run `run`, or none for a run that is not feasible.
+fn tasks(run: usize, r: &RunResult) -> Vec<Task> {
+    let Some(limit) = r.limit.as_ref().filter(|_| r.status.is_feasible()) else {
+        return Vec::new();
+    };
+    match (limit.method, limit.bracket_rad) {
+        (LimitMethod::StabilitySearch, Some([lo, hi])) => [
+            lo.map(|d| (Role::Steady, d)),
+            hi.map(|d| (Role::NotSteady, d)),
+        ]
+        .into_iter()
+        .flatten()
+        .map(|(role, delta_rad)| Task {
+            run,
+            role,
+            delta_rad,
+        })
+        .collect(),
+        _ => PEAK_SCAN
+            .iter()
+            .map(|k| Task {
+                run,
+                role: Role::Scan,
+                delta_rad: k * limit.delta_rad,
+            })
+            .collect(),
+    }
+}
+
+/// Judges run `r` from its held tests.
+fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
+    let reported = r.ay_vf_mps2.unwrap_or(f64::NAN);
+    let mut problems = Vec::new();
+    let mut steady_ay = None;
+    let mut hi = None;
+    for (t, h) in done {
+        match t.role {
+            Role::Steady if !h.steady => problems.push(format!(
+                "δ = {:.6} rad (largest steady) is not steady held: a_y cosβ moved {:.2e} m/s², β {:.2e} rad",
+                t.delta_rad, h.ay_range_mps2, h.beta_range_rad
+            )),
+            Role::Steady => steady_ay = Some(h.ay_vf_mps2),
+            Role::NotSteady => hi = Some((t.delta_rad, *h)),
+            Role::Scan if h.steady => {
+                steady_ay = Some(steady_ay.map_or(h.ay_vf_mps2, |a: f64| a.max(h.ay_vf_mps2)));
+            }
+            Role::Scan => {}
+        }
+    }
+    // Above the largest steady δ the branch has ended: a steady hold there is another state
+    // (the car jumped, e.g. to front slip beyond the peak) unless it holds at least the grip
+    // of the branch's top.
+    if let Some((d, h)) = hi {
+        let top = steady_ay.unwrap_or(reported);
+        if h.steady && h.ay_vf_mps2 >= (1.0 - AY_SHARE) * top {
+            problems.push(format!(
+                "δ = {d:.6} rad (smallest not steady) is steady held at a_y cosβ = {:.4} m/s²: the branch goes on",
+                h.ay_vf_mps2
+            ));
+        }
+    }
+    let difference = steady_ay.map(|a| (a - reported) / reported);
+    match difference {
+        Some(d) if d.abs() > AY_SHARE => problems.push(format!(
+            "held a_y cosβ {:.4} m/s² differs by {:+.2} % (allowed ±{} %)",
+            steady_ay.unwrap_or(f64::NAN),
+            100.0 * d,
+            100.0 * AY_SHARE
+        )),
+        None if problems.is_empty() => problems.push("no held δ was steady".to_string()),
+        _ => {}
+    }
+    RunCheck {
+        run,
+        agrees: problems.is_empty(),
+        verdict: if problems.is_empty() {
+            "agrees".to_string()
+        } else {
+            problems.join("; ")
+        },
+        reported_ay_vf_mps2: reported,
+        held_ay_vf_mps2: steady_ay,
+        difference,
+        holds: done.iter().map(|(_, h)| *h).collect(),
+    }
+}
+
+/// Checks every feasible run of `result` on rayon's pool; `progress(done, total)` is called
+/// after each held test. Returns one check per feasible run, in run order.
+pub fn verify(
+    result: &SweepResult,
+    spec: &HeldSpec,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<RunCheck>> {
+    let model = PreparedModel::new(&result.setup)?;
+    let all: Vec<Task> = result
+        .runs
+        .iter()
+        .enumerate()
+        .flat_map(|(i, r)| tasks(i, r))
+        .collect();
+    let total = all.len();
+    let counter = std::sync::atomic::AtomicUsize::new(0);
+    let held: Vec<Held> = all
+        .par_iter()
+        .map(|t| {
+            let r = &result.runs[t.run];
+            let spec = spec.at_rate(t.delta_rad, r.delta_rate_radps);
+            let h = model.held(&result.setup, &r.target, &spec, t.delta_rad);
+            let done = counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(done, total);
+            h
+        })
+        .collect();
+    let mut checks = Vec::new();
+    let mut k = 0;
+    while k < all.len() {
+        let run = all[k].run;
+        let end = all[k..]
+            .iter()
+            .position(|t| t.run != run)
+            .map_or(all.len(), |p| k + p);
+        let done: Vec<(Task, Held)> = (k..end).map(|j| (all[j], held[j])).collect();
+        checks.push(judge(run, &result.runs[run], &done));
+        k = end;
+    }
+    Ok(checks)
+}
+
+/// The checks as CSV: one line per checked run.
+pub fn to_csv(result: &SweepResult, checks: &[RunCheck]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from(
+        "gz_mps2,mu,v_mps,ax_mps2,status,method,reported_ay_vf_mps2,held_ay_vf_mps2,difference,agrees,verdict\n",
+    );
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
+    for c in checks {
+        let r = &result.runs[c.run];
+        let method = r.limit.as_ref().map_or("", |l| l.method.as_str());
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},\"{}\"",
+            r.target.gz_mps2,
+            r.target.mu,
+            r.target.v_mps,
+            r.target.ax_mps2,
+            r.status.as_str(),
+            method,
+            c.reported_ay_vf_mps2,
+            opt(c.held_ay_vf_mps2),
+            opt(c.difference),
+            c.agrees,
+            c.verdict.replace('"', "'")
+        );
+    }
+    s
+}
