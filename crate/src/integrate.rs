@@ -57,6 +57,39 @@ pub fn dormand_prince_step<S: OdeState>(x: &mut S, h: f64, mut f: impl FnMut(&S)
     *x = x0 + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
 }
 
+/// Error weights e = b − b̂ of the embedded fourth-order solution (b̂₇ = 1/40 on k₇ = f(x₁)).
+pub mod embedded {
+    pub const E1: f64 = 71.0 / 57600.0;
+    pub const E3: f64 = -71.0 / 16695.0;
+    pub const E4: f64 = 71.0 / 1920.0;
+    pub const E5: f64 = -17253.0 / 339200.0;
+    pub const E6: f64 = 22.0 / 525.0;
+    pub const E7: f64 = -1.0 / 40.0;
+}
+
+/// [`dormand_prince_step`] with the first six terms of its embedded error estimate:
+/// advances `x` to the same bits and returns h·Σ_{i≤6} eᵢkᵢ; the caller adds
+/// h·e₇·f(x₁) ([`embedded::E7`]) for the difference of the fifth- and fourth-order solutions
+/// (so it can evaluate k₇ without touching what the step leaves behind).
+#[inline]
+pub fn dormand_prince_step_with_error<S: OdeState>(
+    x: &mut S,
+    h: f64,
+    mut f: impl FnMut(&S) -> S,
+) -> S {
+    use embedded::*;
+    use tableau::*;
+    let x0 = *x;
+    let k1 = f(&x0);
+    let k2 = f(&(x0 + (k1 * A21) * h));
+    let k3 = f(&(x0 + (k1 * A31 + k2 * A32) * h));
+    let k4 = f(&(x0 + (k1 * A41 + k2 * A42 + k3 * A43) * h));
+    let k5 = f(&(x0 + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h));
+    let k6 = f(&(x0 + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h));
+    *x = x0 + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
+    (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6) * h
+}
+
 #[cfg(test)]
 mod tests {
     use super::tableau::*;
@@ -92,6 +125,22 @@ mod tests {
             "observed order {}",
             ratio.log2()
         );
+    }
+
+    /// The embedded estimate is the fifth-order step's local error to leading order: on
+    /// ẏ = −y it matches the step's true error within 10 % for small h, and the step itself is
+    /// the plain step's bits.
+    #[test]
+    fn the_error_estimate_tracks_the_local_error() {
+        for h in [0.05, 0.1] {
+            let (mut a, mut b) = (1.0_f64, 1.0_f64);
+            dormand_prince_step(&mut a, h, |y| -*y);
+            let e = dormand_prince_step_with_error(&mut b, h, |y| -*y) + -b * embedded::E7 * h;
+            assert_eq!(a, b);
+            // The fourth-order solution's error dominates the estimate: e ≈ y₅ − y₄.
+            let y4_err = (b - e) - libm::exp(-h);
+            assert!(y4_err.abs() > 0.0 && (e.abs() - y4_err.abs()).abs() < 0.1 * y4_err.abs(), "{e} {y4_err}");
+        }
     }
 
     /// A harmonic oscillator stays on its circle to the method's accuracy.

@@ -27,6 +27,10 @@ pub struct HeldSpec {
     pub beta_tol_rad: f64,
     /// Longest wait for the car to settle before the steering rises [s].
     pub settle_max_s: f64,
+    /// … and the yaw rate within this of a_y / (v cosβ) [rad/s]: a car in a steady turn has
+    /// a_y = v_x ψ̇, whatever model it is (a state that does not is no steady state, e.g. a
+    /// spurious fixed point of a step too long for the model).
+    pub yaw_err_radps: f64,
 }
 
 impl Default for HeldSpec {
@@ -40,6 +44,7 @@ impl Default for HeldSpec {
             ay_tol_mps2: 0.005,
             beta_tol_rad: 5e-4,
             settle_max_s: 60.0,
+            yaw_err_radps: 0.01,
         }
     }
 }
@@ -78,6 +83,8 @@ pub struct Held {
     pub ay_range_mps2: f64,
     /// Range of β over the window [rad].
     pub beta_range_rad: f64,
+    /// Largest |ψ̇ − a_y / (v cosβ)| over the window [rad/s].
+    pub yaw_err_radps: f64,
     /// Model steps of the test.
     pub steps: u64,
 }
@@ -91,6 +98,8 @@ struct HeldDriver<'a> {
     start: Option<u64>,
     ay: (f64, f64),
     beta: (f64, f64),
+    /// The largest kinematic yaw error over the window [rad/s].
+    yaw_err: f64,
 }
 
 /// How the test ended: settled, kept its speed, last sample.
@@ -133,6 +142,7 @@ impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
             let beta = libm::atan(o.q);
             self.ay = (self.ay.0.min(o.ay_vf), self.ay.1.max(o.ay_vf));
             self.beta = (self.beta.0.min(beta), self.beta.1.max(beta));
+            self.yaw_err = self.yaw_err.max(o.yaw_err_kin);
         }
         if t >= total {
             return end(true, true);
@@ -178,6 +188,7 @@ pub fn held_steering<M: VehicleModel>(
         start: None,
         ay: (f64::INFINITY, f64::NEG_INFINITY),
         beta: (f64::INFINITY, f64::NEG_INFINITY),
+        yaw_err: 0.0,
     };
     let end = drive(&mut plant, &mut d, &cx, None);
     let (ay_range, beta_range) = (d.ay.1 - d.ay.0, d.beta.1 - d.beta.0);
@@ -188,12 +199,14 @@ pub fn held_steering<M: VehicleModel>(
         steady: end.settled
             && end.kept
             && ay_range < spec.ay_tol_mps2
-            && beta_range < spec.beta_tol_rad,
+            && beta_range < spec.beta_tol_rad
+            && d.yaw_err < spec.yaw_err_radps,
         ay_vf_mps2: last.ay_vf,
         ay_corr_mps2: ay_corr(last.ay_vf, last.q, target.ax_mps2),
         beta_rad: libm::atan(last.q),
         ay_range_mps2: ay_range,
         beta_range_rad: beta_range,
+        yaw_err_radps: d.yaw_err,
         steps: plant.model_steps,
     }
 }

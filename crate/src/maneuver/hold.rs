@@ -6,10 +6,14 @@
 //! And a change that grows is not yet a departure: the transient of a stable state can grow
 //! for a while (the speed loop recovering the drag the steering added, heave and pitch
 //! settling) before it decays. A hold is leaving only when the car has moved far from where
-//! it started (β, the yaw error, a jump or a doubling of a_y, the speed) or when the changes
-//! of the block means grow geometrically for [`GROWTH_BLOCKS`] blocks in a row, each at least
-//! [`GROWTH_RATIO`] times the one before: the signature of an unstable mode, which a decaying
-//! transient of the speed loop, heave or pitch does not have.
+//! it started (β, the yaw error, a jump or a doubling of a_y, the speed) or when it runs
+//! away fast: one or two modes fitted to the last ten block means (Prony's method,
+//! `Trend::dominant_mode`), the dominant one real and growing by at least [`GROWTH_RATIO`]
+//! per block (a spin), for [`GROWTH_BLOCKS`] blocks in a row. A slow growth decides nothing:
+//! a stable car may climb slowly to the steady state of its δ. And a hold is steady only when
+//! its motion has stopped and decays: the last changes and their geometric remainder below
+//! tolerance, and the fitted dominant mode below 1 (a pause in a slow S-shaped climb is not a
+//! steady state).
 
 use serde::{Deserialize, Serialize};
 
@@ -60,10 +64,15 @@ pub struct HoldTest {
     pub bottleneck_ay_vf_mps2: Option<f64>,
 }
 
-/// Blocks in a row whose change must grow before a hold counts as leaving.
-pub(super) const GROWTH_BLOCKS: u32 = 4;
-/// Each of those changes is at least this many times the one before.
-pub(super) const GROWTH_RATIO: f64 = 1.1;
+/// Blocks in a row at which the fitted dominant mode grows before a hold counts as leaving.
+pub(super) const GROWTH_BLOCKS: u32 = 3;
+/// Ratio per block of a fast-growing mode (per 0.25 s block: 1.3 is a growth rate of
+/// 1 /s, a spin).
+pub(super) const GROWTH_RATIO: f64 = 1.3;
+/// The change that counts as a run-away, in steady tolerances.
+pub(super) const GROWTH_TOLS: f64 = 10.0;
+/// Largest relative residual of the mode fit for its verdict to count.
+pub(super) const GROWTH_RESIDUAL: f64 = 0.3;
 
 /// The held-steering test as a [`Driver`]: the steering moves linearly from `delta_start`
 /// to `delta` over `move_s`, then stays.
@@ -150,11 +159,28 @@ impl<'a> Hold<'a> {
         Ok((test, last.q))
     }
 
-    /// Whether a block's changes grew by [`GROWTH_RATIO`] over the one before, in the same
-    /// direction, and above a fifth of `tol`.
-    fn grew(t: &Trend, tol: f64) -> bool {
+    /// Whether the signal runs away fast: its last change above [`GROWTH_TOLS`] times
+    /// `tol`, and the mode fitted to its last block means real, growing by at least
+    /// [`GROWTH_RATIO`] per block, and explaining the changes (residual below
+    /// [`GROWTH_RESIDUAL`]). A slow growth is no verdict: near a fold, and on a branch whose
+    /// a_y is very steep in δ, a stable car can climb slowly, then faster, to the steady state
+    /// of its δ; only where it ends up tells.
+    fn grows(t: &Trend, tol: f64) -> bool {
+        let d2 = t.changes().1;
+        d2.abs() > GROWTH_TOLS * tol
+            && t.dominant_mode().is_some_and(|m| {
+                m.real && m.ratio >= GROWTH_RATIO && m.residual <= GROWTH_RESIDUAL
+            })
+    }
+
+    /// Whether the signal's motion decays: at rest already (its last changes far below
+    /// `tol`), or its fitted dominant mode below 1 per block.
+    fn decays(t: &Trend, tol: f64) -> bool {
         let (d1, d2) = t.changes();
-        t.ready() && d2.abs() > 0.2 * tol && d1 * d2 > 0.0 && d2.abs() > GROWTH_RATIO * d1.abs()
+        if d1.abs() < 0.01 * tol && d2.abs() < 0.01 * tol {
+            return true;
+        }
+        t.dominant_mode().is_some_and(|m| m.ratio < 1.0)
     }
 }
 
@@ -199,11 +225,12 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                     && self.t_beta.steady(h.beta_tol_rad)
                     && self.t_yaw.steady(yaw_tol)
                     && o.yaw_err_kin < s.clean_peak_yaw_err_radps
+                    && Self::decays(&self.t_ay, h.ay_tol_mps2)
                 {
                     return done(Verdict::Steady);
                 }
-                let growing = Self::grew(&self.t_ay, h.ay_tol_mps2)
-                    || Self::grew(&self.t_beta, h.beta_tol_rad);
+                let growing = Self::grows(&self.t_ay, h.ay_tol_mps2)
+                    || Self::grows(&self.t_beta, h.beta_tol_rad);
                 self.growth = if growing { self.growth + 1 } else { 0 };
                 if self.growth >= GROWTH_BLOCKS {
                     return done(Verdict::Leaving);

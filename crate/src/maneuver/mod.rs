@@ -252,7 +252,8 @@ pub struct LimitDetail {
     pub ramp_ay_corr_mps2: f64,
     /// The ramp's steering angle at that sample [rad].
     pub ramp_delta_rad: f64,
-    /// Largest steady and smallest not-steady held δ [rad] (stability search only).
+    /// Largest steady held δ and smallest held δ the car left [rad] (stability search only;
+    /// an undecided hold between them counts as neither).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bracket_rad: Option<[Option<f64>; 2]>,
     /// The fold (δ_f [rad], a_y cosβ [m/s²]) fitted to the steady holds, when a fit

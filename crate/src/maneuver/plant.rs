@@ -33,6 +33,9 @@ pub(super) struct Consts {
     pub max_steps: u64,
     /// Share of the model's stable step a substep may take (0: no substeps).
     substep_margin: f64,
+    /// Largest error the model's step check may report ([`VehicleModel::step_with_error`];
+    /// 0: never checked).
+    step_tol: f64,
 }
 
 /// What the previous sample leaves for the moving means.
@@ -136,6 +139,9 @@ pub(super) struct Plant<M> {
     pub steps: u64,
     /// Model steps taken so far (substeps included).
     pub model_steps: u64,
+    /// Substeps every period takes at least: doubled for the rest of the run whenever the
+    /// model's step check fails.
+    min_substeps: u64,
     /// Feedforward force [N]: −m·a_x,0 + F_x,ext(start), fixed when the PID starts.
     ff_base: Option<f64>,
     /// The total torque last sent [N·m].
@@ -176,6 +182,7 @@ impl<M: VehicleModel> Plant<M> {
             full_ext: wait_ext + n_ext_ramp,
             max_steps: s.steps(s.t_max_s),
             substep_margin: s.substep_margin,
+            step_tol: s.step_tol,
         };
         let n = n_mean as usize;
         Self {
@@ -196,6 +203,7 @@ impl<M: VehicleModel> Plant<M> {
             prev: None,
             steps: 0,
             model_steps: 0,
+            min_substeps: 1,
             ff_base: None,
             torque: 0.0,
             frozen_torque: None,
@@ -212,6 +220,7 @@ impl<M: VehicleModel> Plant<M> {
             prev: self.prev,
             steps: self.steps,
             model_steps: self.model_steps,
+            min_substeps: self.min_substeps,
             ff_base: self.ff_base,
             torque: self.torque,
         }
@@ -233,6 +242,7 @@ impl<M: VehicleModel> Plant<M> {
             prev: saved.prev,
             steps: saved.steps,
             model_steps: saved.model_steps,
+            min_substeps: saved.min_substeps,
             ff_base: saved.ff_base,
             torque: saved.torque,
             frozen_torque: None,
@@ -436,7 +446,9 @@ impl<M: VehicleModel> Plant<M> {
     }
 
     /// Integrates one control period: one model step, or as many equal substeps as the
-    /// model's stable step asks for (at most [`MAX_SUBSTEPS`]).
+    /// model's stable step asks for (at most [`MAX_SUBSTEPS`]), and at least
+    /// `min_substeps`. Every [`STEP_CHECK_EVERY`] periods the first substep checks its error;
+    /// one past `step_tol` doubles `min_substeps` for the rest of the run.
     #[inline(always)]
     fn advance(&mut self) {
         let c = &self.c;
@@ -450,11 +462,16 @@ impl<M: VehicleModel> Plant<M> {
         } else {
             1
         };
-        if n == 1 {
-            self.model.step(c.dt);
-        } else {
-            let h = c.dt / n as f64;
-            for _ in 0..n {
+        let n = n.max(self.min_substeps).min(MAX_SUBSTEPS);
+        let h = if n == 1 { c.dt } else { c.dt / n as f64 };
+        let check = c.step_tol > 0.0 && self.steps > c.wait_pid && self.steps % STEP_CHECK_EVERY == 0;
+        for k in 0..n {
+            if check && k == 0 {
+                let err = self.model.step_with_error(h);
+                if err > c.step_tol && self.min_substeps < MAX_SUBSTEPS {
+                    self.min_substeps = (2 * n).min(MAX_SUBSTEPS);
+                }
+            } else {
                 self.model.step(h);
             }
         }
@@ -473,6 +490,9 @@ pub(super) struct Work {
 /// Most substeps of one control period.
 pub(super) const MAX_SUBSTEPS: u64 = 64;
 
+/// Periods between two checks of the model's step error.
+pub(super) const STEP_CHECK_EVERY: u64 = 32;
+
 /// A plant's state without its moving means (see [`Plant::save`]).
 #[derive(Clone, Debug)]
 pub(super) struct Saved<M> {
@@ -481,6 +501,7 @@ pub(super) struct Saved<M> {
     prev: Option<Previous>,
     steps: u64,
     model_steps: u64,
+    min_substeps: u64,
     ff_base: Option<f64>,
     torque: f64,
 }

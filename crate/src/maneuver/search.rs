@@ -25,7 +25,7 @@ pub(super) struct Found {
     pub holds: Vec<HoldTest>,
     /// The steady hold with the largest a_y,corr, and its tan β.
     pub best: Option<(HoldTest, f64)>,
-    /// (largest steady δ, smallest not-steady δ).
+    /// (largest steady δ, smallest δ the car left).
     pub bracket: (Option<f64>, Option<f64>),
     /// The fold at the top of the final bracket, fitted to the steady holds nearest below
     /// it ([`fold_fit`]).
@@ -197,7 +197,9 @@ pub(super) fn search<M: VehicleModel>(
             }
         }
         let lo = steady.last().map(|p| p.0);
-        found.bracket = (lo, hi_held.then_some(hi));
+        // The bracket a check can confirm: the largest steady δ and the smallest δ the car was
+        // seen to leave (an undecided hold between them is neither).
+        found.bracket = (lo, left.is_finite().then_some(left));
         // The fold through the three steady holds nearest below the smallest δ the car left:
         // the √-law places the next hold and tells when to stop; the result is the final
         // holds' [`fold_fit`].

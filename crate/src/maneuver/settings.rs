@@ -238,6 +238,15 @@ pub struct ManeuverSettings {
     /// ramp anyway. gggv 10; 0 turns both off (the reference waits until `t_max_s`).
     #[serde(default = "settle_max")]
     pub settle_max_s: f64,
+    /// Every 32 control periods (from the PID's start on) the model's step reports its local
+    /// error (`VehicleModel::step_with_error`, in units of each state's scale); above this
+    /// the run takes twice the substeps from then on. gggv 0.05: on the double-track model
+    /// ordinary transients stay below 0.008, while a step too long for the state (MF52 at
+    /// 90 m/s, g̃ = 34.3, 2 ms) settles on a spurious fixed point of the step with an error
+    /// of 0.3–0.6 that never goes away (a_y cosβ 21.60 there against 19.92 at 1 and 0.5 ms).
+    /// 0 turns the check off (the reference's fixed step).
+    #[serde(default = "step_tol")]
+    pub step_tol: f64,
     /// End a run as soon as a wheel locks or spins (slip ω r / v_x − 1 beyond ±0.5 for
     /// 0.2 s) before the ramp: the car is beyond its braking or traction limit (gggv; a
     /// model that reports no wheel speeds is never stopped so). The reference has no such
@@ -248,6 +257,10 @@ pub struct ManeuverSettings {
 
 fn settle_max() -> f64 {
     10.0
+}
+
+fn step_tol() -> f64 {
+    0.05
 }
 
 fn substep_margin() -> f64 {
@@ -379,6 +392,7 @@ impl Default for ManeuverSettings {
             stability_search: true,
             substep_margin: substep_margin(),
             settle_max_s: settle_max(),
+            step_tol: step_tol(),
             wheel_limits: true,
             ..Self::reference()
         }
@@ -434,6 +448,7 @@ impl ManeuverSettings {
             hold: HoldSettings::default(),
             substep_margin: 0.0,
             settle_max_s: 0.0,
+            step_tol: 0.0,
             wheel_limits: false,
         }
     }
@@ -505,6 +520,7 @@ impl ManeuverSettings {
         nn("clean_peak_yaw_err_radps", self.clean_peak_yaw_err_radps)?;
         error::within("maneuver.substep_margin", self.substep_margin, 0.0, 1.0)?;
         nn("settle_max_s", self.settle_max_s)?;
+        nn("step_tol", self.step_tol)?;
         self.hold.validate()
     }
 

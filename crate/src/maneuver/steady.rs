@@ -6,7 +6,10 @@
 //! left of its motion is about d₂·ρ/(1 − ρ) with ρ = d₂/d₁ (Aitken's Δ²); a signal in the
 //! bottleneck above a fold, or running away, has changes that stop shrinking or grow.
 
-/// Means of the last three blocks of `block` samples of one signal.
+/// Block means kept for the mode fit ([`Trend::dominant_mode`]).
+const HISTORY: usize = 10;
+
+/// Means of the last blocks of `block` samples of one signal.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Trend {
     block: u64,
@@ -15,6 +18,21 @@ pub(super) struct Trend {
     sum: f64,
     means: [f64; 3],
     blocks: u64,
+    /// The last [`HISTORY`] block means, oldest first once full (a ring from `blocks`).
+    history: [f64; HISTORY],
+}
+
+/// The slowest mode of a signal's motion, fitted to its block means.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Mode {
+    /// Ratio of successive changes of the dominant mode (> 1: it grows); its modulus for an
+    /// oscillating pair.
+    pub ratio: f64,
+    /// Whether the dominant mode is real (not an oscillating pair).
+    pub real: bool,
+    /// Root-mean-square of the fit's residual over that of the changes (0: the changes follow
+    /// the fitted modes exactly).
+    pub residual: f64,
 }
 
 impl Trend {
@@ -28,6 +46,7 @@ impl Trend {
             sum: 0.0,
             means: [0.0; 3],
             blocks: 0,
+            history: [0.0; HISTORY],
         }
     }
 
@@ -39,11 +58,82 @@ impl Trend {
         if self.n < self.block {
             return false;
         }
-        self.means = [self.means[1], self.means[2], self.sum * self.inv_block];
+        let mean = self.sum * self.inv_block;
+        self.means = [self.means[1], self.means[2], mean];
+        self.history[(self.blocks % HISTORY as u64) as usize] = mean;
         self.sum = 0.0;
         self.n = 0;
         self.blocks += 1;
         true
+    }
+
+    /// The dominant mode of the last [`HISTORY`] block means (`None` before they are known):
+    /// the changes d_k are fitted by one mode, d_k = ρ d_{k−1}, or where one mode leaves
+    /// more than a tenth of them unexplained, by two, d_k = a d_{k−1} + b d_{k−2}, whose
+    /// characteristic roots are the modes' ratios (least squares, Prony's method).
+    pub fn dominant_mode(&self) -> Option<Mode> {
+        if self.blocks < HISTORY as u64 {
+            return None;
+        }
+        let start = (self.blocks % HISTORY as u64) as usize;
+        let x: [f64; HISTORY] = std::array::from_fn(|k| self.history[(start + k) % HISTORY]);
+        let d: [f64; HISTORY - 1] = std::array::from_fn(|k| x[k + 1] - x[k]);
+        let scale = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if scale == 0.0 || !scale.is_finite() {
+            return None;
+        }
+        let d = d.map(|v| v / scale);
+        let energy: f64 = d[2..].iter().map(|v| v * v).sum();
+        if energy == 0.0 {
+            return None;
+        }
+        // One mode.
+        let (mut num, mut den) = (0.0, 0.0);
+        for k in 2..d.len() {
+            num += d[k] * d[k - 1];
+            den += d[k - 1] * d[k - 1];
+        }
+        let rho = if den > 0.0 { num / den } else { 0.0 };
+        let res1: f64 = (2..d.len()).map(|k| (d[k] - rho * d[k - 1]).powi(2)).sum();
+        let one = Mode {
+            ratio: rho.abs(),
+            real: true,
+            residual: (res1 / energy).sqrt(),
+        };
+        if one.residual <= 0.1 {
+            return Some(one);
+        }
+        // Two modes: the normal equations of d_k = a d_{k−1} + b d_{k−2}.
+        let (mut s11, mut s12, mut s22, mut r1, mut r2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for k in 2..d.len() {
+            let (p, q) = (d[k - 1], d[k - 2]);
+            s11 += p * p;
+            s12 += p * q;
+            s22 += q * q;
+            r1 += d[k] * p;
+            r2 += d[k] * q;
+        }
+        let det = s11 * s22 - s12 * s12;
+        if det.abs() <= 1e-12 * s11 * s22 {
+            return Some(one);
+        }
+        let a = (r1 * s22 - r2 * s12) / det;
+        let b = (s11 * r2 - s12 * r1) / det;
+        let res2: f64 = (2..d.len())
+            .map(|k| (d[k] - a * d[k - 1] - b * d[k - 2]).powi(2))
+            .sum();
+        let disc = a * a + 4.0 * b;
+        let (ratio, real) = if disc >= 0.0 {
+            let r = disc.sqrt();
+            (((a + r) / 2.0).abs().max(((a - r) / 2.0).abs()), true)
+        } else {
+            ((-b).sqrt(), false)
+        };
+        Some(Mode {
+            ratio,
+            real,
+            residual: (res2 / energy).sqrt(),
+        })
     }
 
     /// Whether three blocks are complete (so two changes are known).
@@ -139,6 +229,35 @@ mod tests {
         assert!(t.ready());
         assert!(!t.steady(0.01));
         assert!(t.accelerating(0.01));
+    }
+
+    /// A growing exponential has a real dominant mode above 1; a decaying two-mode
+    /// transient whose changes grow at first (the two modes of opposite sign) has modes
+    /// below 1.
+    #[test]
+    fn the_dominant_mode_tells_growth_from_a_rising_transient() {
+        let mut grow = Trend::new(1);
+        let mut transient = Trend::new(1);
+        for k in 0..12 {
+            let t = k as f64 * 0.25;
+            grow.push(1e-3 * (0.3 * t).exp());
+            transient.push(1.0 - 2.0 * (-0.5 * t).exp() + (-1.0 * t).exp());
+        }
+        let g = grow.dominant_mode().unwrap();
+        assert!(g.real && (g.ratio - (0.075f64).exp()).abs() < 1e-9, "{g:?}");
+        let m = transient.dominant_mode().unwrap();
+        assert!(m.ratio < 1.0, "{m:?}");
+        // Its changes did grow at first: the old "grew twice" rule would have fired.
+        let mut early = Trend::new(1);
+        let mut grew = 0;
+        for k in 0..5 {
+            let t = k as f64 * 0.25;
+            early.push(1.0 - 2.0 * (-0.5 * t).exp() + (-1.0 * t).exp());
+            if early.accelerating(1e-6) {
+                grew += 1;
+            }
+        }
+        assert!(grew >= 2, "{grew}");
     }
 
     #[test]

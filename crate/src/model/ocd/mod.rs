@@ -120,6 +120,7 @@ trait DynOcd: std::fmt::Debug + Send + Sync {
     fn set_inputs(&mut self, inputs: &Inputs);
     fn step(&mut self, dt_s: f64);
     fn stable_step_s(&mut self) -> f64;
+    fn step_with_error(&mut self, dt_s: f64) -> f64;
     fn wheel_speeds_radps(&self) -> Option<[f64; 4]>;
     fn outputs(&self) -> Outputs;
     fn signals(&self, out: &mut [f64]);
@@ -179,6 +180,9 @@ impl<T: TireModel, A: AeroModel> DynOcd for Ocd<T, A> {
     }
     fn stable_step_s(&mut self) -> f64 {
         VehicleModel::stable_step_s(self)
+    }
+    fn step_with_error(&mut self, dt_s: f64) -> f64 {
+        VehicleModel::step_with_error(self, dt_s)
     }
     fn wheel_speeds_radps(&self) -> Option<[f64; 4]> {
         VehicleModel::wheel_speeds_radps(self)
@@ -338,6 +342,10 @@ impl VehicleModel for OcdModel {
 
     fn stable_step_s(&mut self) -> f64 {
         self.0.stable_step_s()
+    }
+
+    fn step_with_error(&mut self, dt_s: f64) -> f64 {
+        self.0.step_with_error(dt_s)
     }
 
     fn wheel_speeds_radps(&self) -> Option<[f64; 4]> {

@@ -9,7 +9,7 @@ use super::params::OcdParams;
 use super::state::{State, DELTA, OMEGA, VX};
 use super::steering::Pt1Steering;
 use super::tire::TireModel;
-use crate::integrate::dormand_prince_step;
+use crate::integrate::{dormand_prince_step, dormand_prince_step_with_error};
 use crate::model::FrictionAxles;
 use crate::model::{InitialState, Inputs, Outputs, VehicleModel};
 
@@ -172,6 +172,51 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
     }
 }
 
+/// The parts of the model one right-hand-side evaluation reads (spec §1.4).
+struct Parts<'a, T: TireModel, A: AeroModel> {
+    dynamics: &'a DoubleTrack<T, A>,
+    drivetrain: &'a WheelTorqueDrivetrain,
+    steering: &'a Pt1Steering,
+    request: f64,
+    torque: &'a [f64; 4],
+    external: &'a ExternalInfluences,
+}
+
+impl<T: TireModel, A: AeroModel> Parts<'_, T, A> {
+    /// One evaluation of f(s): steering, vehicle dynamics with the lagged wheel speeds,
+    /// drivetrain, then Ω^lag ← ω; `report` receives the stage's values.
+    #[inline(always)]
+    fn stage(&self, s: &State, omega_lag: &mut [f64; 4], report: &mut Report) -> State {
+        let mut dx = State::zeros();
+        // 2. Steering actuator from the current δ.
+        let delta = s[DELTA];
+        dx[DELTA] = self.steering.derivative(delta, self.request);
+        let wheel_angle = self.steering.front_wheel_angle(delta);
+        // 3. Vehicle dynamics with the lagged wheel speeds.
+        self.dynamics.eval(
+            s,
+            wheel_angle,
+            omega_lag,
+            self.external,
+            &mut dx,
+            &mut report.dynamics,
+        );
+        // 4. Drivetrain with the current ω, then Ω^lag ← ω.
+        let omega = [s[OMEGA], s[OMEGA + 1], s[OMEGA + 2], s[OMEGA + 3]];
+        let d_omega =
+            self.drivetrain
+                .derivative(&omega, self.torque, &report.dynamics.load_torque_nm);
+        for i in 0..4 {
+            dx[OMEGA + i] = d_omega[i];
+        }
+        *omega_lag = omega;
+        report.wheel_speed_radps = omega;
+        report.steering_state_rad = delta;
+        report.steering_wheel_angle_rad = wheel_angle;
+        dx
+    }
+}
+
 impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
     fn mass_kg(&self) -> f64 {
         self.params().vehicle.mass_vehicle_kg
@@ -252,34 +297,52 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
             report,
             ..
         } = self;
-        dormand_prince_step(x, h, |s| {
-            let mut dx = State::zeros();
-            // 2. Steering actuator from the current δ.
-            let delta = s[DELTA];
-            dx[DELTA] = steering.derivative(delta, *steering_request_rad);
-            let wheel_angle = steering.front_wheel_angle(delta);
-            // 3. Vehicle dynamics with the lagged wheel speeds.
-            dynamics.eval(
-                s,
-                wheel_angle,
-                omega_lag,
-                external,
-                &mut dx,
-                &mut report.dynamics,
-            );
-            // 4. Drivetrain with the current ω, then Ω^lag ← ω.
-            let omega = [s[OMEGA], s[OMEGA + 1], s[OMEGA + 2], s[OMEGA + 3]];
-            let d_omega =
-                drivetrain.derivative(&omega, wheel_torque_nm, &report.dynamics.load_torque_nm);
-            for i in 0..4 {
-                dx[OMEGA + i] = d_omega[i];
-            }
-            *omega_lag = omega;
-            report.wheel_speed_radps = omega;
-            report.steering_state_rad = delta;
-            report.steering_wheel_angle_rad = wheel_angle;
-            dx
-        });
+        let parts = Parts {
+            dynamics,
+            drivetrain,
+            steering,
+            request: *steering_request_rad,
+            torque: wheel_torque_nm,
+            external,
+        };
+        dormand_prince_step(x, h, |s| parts.stage(s, omega_lag, report));
+    }
+
+    /// The step with its embedded error estimate: k₇ = f(x₁) is evaluated on a copy of the
+    /// wheel-speed lag and a scratch report, so the model is left exactly as
+    /// [`VehicleModel::step`] leaves it. The error is the largest of |eᵢ| / sᵢ over the
+    /// states that feed back (positions and yaw angle do not), sᵢ the state's scale
+    /// ([`state::ERROR_SCALE`]).
+    fn step_with_error(&mut self, h: f64) -> f64 {
+        let Self {
+            dynamics,
+            drivetrain,
+            steering,
+            x,
+            omega_lag,
+            steering_request_rad,
+            wheel_torque_nm,
+            external,
+            report,
+            ..
+        } = self;
+        let parts = Parts {
+            dynamics,
+            drivetrain,
+            steering,
+            request: *steering_request_rad,
+            torque: wheel_torque_nm,
+            external,
+        };
+        let partial = dormand_prince_step_with_error(x, h, |s| parts.stage(s, omega_lag, report));
+        let (mut lag, mut scratch) = (*omega_lag, *report);
+        let k7 = parts.stage(x, &mut lag, &mut scratch);
+        let err = partial + k7 * (crate::integrate::embedded::E7 * h);
+        let mut worst = 0.0f64;
+        for i in 0..super::state::N {
+            worst = worst.max(err[i].abs() / super::state::ERROR_SCALE[i]);
+        }
+        worst
     }
 
     /// The wheel-spin/slip loop is what limits the step (spec §8.8). Linearised at the

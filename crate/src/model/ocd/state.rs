@@ -44,6 +44,45 @@ pub const OMEGA: usize = 28;
 /// Steering actuator position δ [rad].
 pub const DELTA: usize = 32;
 
+/// The scale of each state's local integration error ([`crate::model::VehicleModel::step_with_error`]):
+/// its size that matters for the outputs; ∞ for the positions and the yaw angle, which feed
+/// nothing back.
+pub const ERROR_SCALE: [f64; N] = [
+    f64::INFINITY, // x
+    f64::INFINITY, // y
+    1e-3,          // z
+    f64::INFINITY, // ψ
+    1e-3,          // φ
+    1e-3,          // θ
+    1e-2,          // v_x
+    1e-2,          // v_y
+    1e-3,          // v_z
+    1e-3,          // r
+    1e-2,          // p
+    1e-2,          // q
+    1e-4,          // z_w FL
+    1e-4,          // z_w FR
+    1e-4,          // z_w RL
+    1e-4,          // z_w RR
+    1e-2,          // v_z,w FL
+    1e-2,          // v_z,w FR
+    1e-2,          // v_z,w RL
+    1e-2,          // v_z,w RR
+    1e-3,          // κ FL
+    1e-3,          // κ FR
+    1e-3,          // κ RL
+    1e-3,          // κ RR
+    1e-3,          // α FL
+    1e-3,          // α FR
+    1e-3,          // α RL
+    1e-3,          // α RR
+    1e-1,          // ω FL
+    1e-1,          // ω FR
+    1e-1,          // ω RL
+    1e-1,          // ω RR
+    1e-4,          // δ
+];
+
 /// Upstream state names, in state order (the keys after `initial_state.<submodel>.`).
 pub const STATE_NAMES: [&str; N] = [
     "x_m",
