@@ -32,6 +32,7 @@ mod result;
 mod search;
 mod settings;
 mod steady;
+mod words;
 
 use std::sync::atomic::AtomicBool;
 
@@ -41,6 +42,7 @@ pub use filters::MovingMean;
 pub use held::{held_steering, Held, HeldSpec};
 pub use hold::{HoldTest, Verdict};
 pub use pid::SpeedPid;
+pub use words::stop_sentence;
 pub use settings::{
     DriveSettings, HoldSettings, ManeuverSettings, Procedure, Scoring, SettleSignal,
 };

@@ -708,6 +708,9 @@ fn print_run(r: &RunResult) {
         opt(r.delta_rate_radps)
     );
     println!("  {} steps, {} s simulated", r.steps, r.simulated_s);
+    if !r.status.is_feasible() {
+        println!("  why: {}", gggv::maneuver::stop_sentence(r));
+    }
     let Some(l) = &r.limit else { return };
     let method = match l.method {
         LimitMethod::RampPeak => {
