@@ -1,7 +1,7 @@
 //! Why a run stopped, in a sentence: the one text the CLI (`gggv run`), the page (hover and
 //! single-run inspector) and the Python package show.
 
-use super::{RunResult, StopReason};
+use super::{RunResult, StopDetail, StopReason};
 
 /// The wheels of a stop, in words: "front wheels", "rear-left wheel", "all four wheels".
 fn wheels(names: &[String]) -> String {
@@ -32,16 +32,22 @@ fn wheels(names: &[String]) -> String {
     }
 }
 
-/// Why `r` stopped, in a sentence (no trailing period), e.g. "beyond the braking limit: the
-/// front wheels lock at 1.2 s".
-pub fn stop_sentence(r: &RunResult) -> String {
-    let at = r
-        .stop
-        .as_ref()
+impl RunResult {
+    /// Why the run stopped, in a sentence ([`stop_sentence`]).
+    pub fn stop_sentence(&self) -> String {
+        stop_sentence(self.stop_reason, self.stop.as_ref())
+    }
+}
+
+/// Why a run stopped for `reason` (with the time and wheels of `stop`, where known), in a
+/// sentence without a trailing period, e.g. "beyond the braking limit: the front wheels lock
+/// at 1.2 s".
+pub fn stop_sentence(reason: StopReason, stop: Option<&StopDetail>) -> String {
+    let at = stop
         .map(|d| format!(" at {:.1} s", d.t_s))
         .unwrap_or_default();
-    let named = r.stop.as_ref().filter(|d| !d.wheels.is_empty());
-    match r.stop_reason {
+    let named = stop.filter(|d| !d.wheels.is_empty());
+    match reason {
         StopReason::BrakeLimit => match named {
             Some(d) => format!(
                 "beyond the braking limit: the {} lock{at}",

@@ -709,7 +709,7 @@ fn print_run(r: &RunResult) {
     );
     println!("  {} steps, {} s simulated", r.steps, r.simulated_s);
     if !r.status.is_feasible() {
-        println!("  why: {}", gggv::maneuver::stop_sentence(r));
+        println!("  why: {}", r.stop_sentence());
     }
     let Some(l) = &r.limit else { return };
     let method = match l.method {
