@@ -139,7 +139,10 @@ mod tests {
             assert_eq!(a, b);
             // The fourth-order solution's error dominates the estimate: e ≈ y₅ − y₄.
             let y4_err = (b - e) - libm::exp(-h);
-            assert!(y4_err.abs() > 0.0 && (e.abs() - y4_err.abs()).abs() < 0.1 * y4_err.abs(), "{e} {y4_err}");
+            assert!(
+                y4_err.abs() > 0.0 && (e.abs() - y4_err.abs()).abs() < 0.1 * y4_err.abs(),
+                "{e} {y4_err}"
+            );
         }
     }
 

@@ -15,8 +15,6 @@ pub(super) struct GainTest {
     step: f64,
     ay: Trend,
     beta: Trend,
-    /// Blocks in a row whose changes grew.
-    growing: u32,
 }
 
 /// What the gain test asks of the run.
@@ -28,7 +26,7 @@ pub(super) enum GainStep {
     /// κ [m/s² per rad] was read on a steady (or, after the longest wait, a converging)
     /// response.
     Measured(f64),
-    /// The response runs away: the car does not hold even this step.
+    /// The car spun off: it does not hold even this step.
     Diverges,
 }
 
@@ -42,7 +40,6 @@ impl GainTest {
             step,
             ay: Trend::new(n_mean),
             beta: Trend::new(n_mean),
-            growing: 0,
         }
     }
 
@@ -57,20 +54,14 @@ impl GainTest {
         }
         let k = o.i - self.start;
         let beta = libm::atan(o.q);
-        if self.ay.push(o.ay_vf) && k > n.rise {
-            // A response whose changes keep growing, in the same direction, for a second after
-            // the step is complete: the car runs away from straight running.
-            let tol = s.step_steady_ay_rate_mps3 * n.window_s;
-            self.growing = if self.ay.accelerating(tol) {
-                self.growing + 1
-            } else {
-                0
-            };
-        }
+        self.ay.push(o.ay_vf);
         self.beta.push(beta);
         let far = o.yaw_err_kin > s.yaw_err_max
             || (beta - self.beta_at_start).abs() > s.hold.leave_beta_rad;
-        if s.step_steady_ay_rate_mps3 > 0.0 && (far || self.growing >= n.growing_blocks) {
+        // The car spun off (β or the yaw error moved far): it does not hold this step. A
+        // response that only keeps growing may still settle in a turn (under hard braking
+        // straight running can be unstable while turns are not); it is waited for.
+        if s.step_steady_ay_rate_mps3 > 0.0 && far {
             return GainStep::Diverges;
         }
         let steady = s.step_steady_ay_rate_mps3 <= 0.0 || self.steady(&o, s, n.window_s);

@@ -122,7 +122,13 @@ impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
 
     fn sample(&mut self, o: &Observation, _plant: &mut Plant<M>) -> Control<HeldEnd> {
         let s = self.s;
-        let end = |settled, kept| Control::Done(HeldEnd { settled, kept, last: *o });
+        let end = |settled, kept| {
+            Control::Done(HeldEnd {
+                settled,
+                kept,
+                last: *o,
+            })
+        };
         if o.active && o.speed_err.abs() > s.speed_loss_mps {
             return end(self.start.is_some(), false);
         }

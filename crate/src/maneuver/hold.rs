@@ -62,6 +62,10 @@ pub struct HoldTest {
     /// a_y before it leaves, so this estimates the fold value from above the fold.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bottleneck_ay_vf_mps2: Option<f64>,
+    /// The hold confirms the search's largest steady δ from the ramp: it starts from the
+    /// ramp state just below δ and steers on at the ramp's rate (`search.rs`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub from_ramp: bool,
 }
 
 /// Blocks in a row at which the fitted dominant mode grows before a hold counts as leaving.
@@ -155,6 +159,7 @@ impl<'a> Hold<'a> {
             beta_rad: libm::atan(last.q),
             held_s: (plant.steps - i0) as f64 * cx.s.dt_s,
             steps: plant.model_steps - m0,
+            from_ramp: false,
         };
         Ok((test, last.q))
     }
@@ -168,9 +173,8 @@ impl<'a> Hold<'a> {
     fn grows(t: &Trend, tol: f64) -> bool {
         let d2 = t.changes().1;
         d2.abs() > GROWTH_TOLS * tol
-            && t.dominant_mode().is_some_and(|m| {
-                m.real && m.ratio >= GROWTH_RATIO && m.residual <= GROWTH_RESIDUAL
-            })
+            && t.dominant_mode()
+                .is_some_and(|m| m.real && m.ratio >= GROWTH_RATIO && m.residual <= GROWTH_RESIDUAL)
     }
 
     /// Whether the signal's motion decays: at rest already (its last changes far below
@@ -222,6 +226,7 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 // The yaw rate must stop moving as a_y does: ψ̇ = a_y / v at steady state.
                 let yaw_tol = h.ay_tol_mps2 / o.v.max(1.0);
                 if self.t_ay.steady(h.ay_tol_mps2)
+                    && self.t_ay.spread() < 2.0 * h.ay_tol_mps2
                     && self.t_beta.steady(h.beta_tol_rad)
                     && self.t_yaw.steady(yaw_tol)
                     && o.yaw_err_kin < s.clean_peak_yaw_err_radps

@@ -42,10 +42,10 @@ pub use filters::MovingMean;
 pub use held::{held_steering, Held, HeldSpec};
 pub use hold::{HoldTest, Verdict};
 pub use pid::SpeedPid;
-pub use words::stop_sentence;
 pub use settings::{
     DriveSettings, HoldSettings, ManeuverSettings, Procedure, Scoring, SettleSignal,
 };
+pub use words::stop_sentence;
 
 use crate::model::VehicleModel;
 pub use crate::model::G_MPS2;
@@ -163,8 +163,8 @@ pub enum StopReason {
     /// drive torque held fixed the car keeps oscillating (the driven wheels spin up and grip
     /// in turn) instead of settling.
     TractionLimit,
-    /// Even a steering step ten times smaller than the gain test's runs away: under this
-    /// load the car is not open-loop stable near straight running.
+    /// Even a steering step ten times smaller than the gain test's spins the car (β or the
+    /// yaw error move far): under this load it is not open-loop stable near straight running.
     StraightUnstable,
     /// The car did not settle, and with the torque held fixed its oscillation died out: the
     /// speed controller drove it, also at a quarter of its gains (our driver, not the car).

@@ -69,8 +69,6 @@ pub(super) struct Counts {
     pub window_s: f64,
     /// Steps between two saved ramp states.
     pub snap_every: u64,
-    /// Moving-mean windows of growing changes after which a gain-test response runs away.
-    pub growing_blocks: u32,
     /// Samples a wheel must stay locked or spinning before the run ends.
     pub wheel_hold: u64,
     /// Samples the car may take to settle once the forces are full before it is checked.
@@ -90,7 +88,6 @@ impl Counts {
             hold_max: s.steps(s.step_hold_max_s),
             window_s,
             snap_every: s.steps(SNAPSHOT_EVERY_S).max(1),
-            growing_blocks: libm::ceil(GROWING_S / window_s) as u32,
             wheel_hold: s.steps(WHEEL_HOLD_S).max(1),
             settle_max: s.steps(s.settle_max_s),
             check: s.steps(CHECK_S).max(4),
@@ -98,8 +95,6 @@ impl Counts {
     }
 }
 
-/// A gain-test response whose changes grow this long has left straight running [s].
-const GROWING_S: f64 = 1.0;
 /// A wheel whose slip ω r / v_x − 1 stays beyond ±[`WHEEL_SLIP_LIMIT`] this long is locked
 /// (braking) or spinning (drive) [s].
 const WHEEL_HOLD_S: f64 = 0.2;
@@ -440,13 +435,13 @@ impl<M: VehicleModel> Driver<M> for Sequence<'_, M> {
             },
             _ => {
                 if s.wheel_limits {
-                    if let Some((reason, since, wheels)) = self.wheels.watch(o, self.n.wheel_hold)
-                    {
+                    if let Some((reason, since, wheels)) = self.wheels.watch(o, self.n.wheel_hold) {
                         let detail = StopDetail::at(since, s.dt_s, Some(wheels));
                         return Self::plain(Status::Infeasible, reason, Some(detail));
                     }
                 }
-                self.torque_mean += (o.torque - self.torque_mean) * (s.dt_s / TORQUE_MEAN_S).min(1.0);
+                self.torque_mean +=
+                    (o.torque - self.torque_mean) * (s.dt_s / TORQUE_MEAN_S).min(1.0);
                 match self.before_ramp(o, plant) {
                     Control::Steer(d) => d,
                     other => return other,

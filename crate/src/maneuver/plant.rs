@@ -464,7 +464,8 @@ impl<M: VehicleModel> Plant<M> {
         };
         let n = n.max(self.min_substeps).min(MAX_SUBSTEPS);
         let h = if n == 1 { c.dt } else { c.dt / n as f64 };
-        let check = c.step_tol > 0.0 && self.steps > c.wait_pid && self.steps % STEP_CHECK_EVERY == 0;
+        let check =
+            c.step_tol > 0.0 && self.steps > c.wait_pid && self.steps % STEP_CHECK_EVERY == 0;
         for k in 0..n {
             if check && k == 0 {
                 let err = self.model.step_with_error(h);

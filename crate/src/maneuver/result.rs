@@ -2,6 +2,7 @@
 
 use super::drive::Ctx;
 use super::fold::FoldFit;
+use super::hold::Verdict;
 use super::phases::{End, LimitSample};
 use super::plant::{Consts, Work};
 use super::ramp::{Ramp, RampEnd};
@@ -47,7 +48,11 @@ pub(super) fn finish<M: VehicleModel>(
         End::Ramp(e, ramp) => after_ramp(e, ramp, target, consts, cx, &mut work, holds_record),
     };
     let s = cx.s;
-    let limit = if o.status.is_feasible() { o.limit } else { None };
+    let limit = if o.status.is_feasible() {
+        o.limit
+    } else {
+        None
+    };
     let limit = limit.map(|l| LimitSample {
         ay_vf: max0(l.ay_vf),
         ..l
@@ -107,9 +112,7 @@ fn after_ramp<M: VehicleModel>(
     let ramp_detail = |l: Option<&LimitSample>| LimitDetail {
         method,
         delta_rad: l.map_or(f64::NAN, |l| l.delta),
-        ramp_ay_corr_mps2: l.map_or(f64::NAN, |l| {
-            ay_corr(max0(l.ay_vf), l.q, target.ax_mps2)
-        }),
+        ramp_ay_corr_mps2: l.map_or(f64::NAN, |l| ay_corr(max0(l.ay_vf), l.q, target.ax_mps2)),
         ramp_delta_rad: l.map_or(f64::NAN, |l| l.delta),
         bracket_rad: None,
         fold: None,
@@ -150,6 +153,11 @@ fn after_ramp<M: VehicleModel>(
     detail.holds = found.holds;
     let (status, reason, limit) = match (found.cancelled, found.best) {
         (true, _) => (Status::Failed, StopReason::Cancelled, None),
+        // No held δ was steady: where the car left every one, it holds straight running but
+        // no turn (a property of the car); undecided holds leave it to our driver.
+        (false, None) if detail.holds.iter().all(|h| h.verdict == Verdict::Leaving) => {
+            (Status::Infeasible, StopReason::NoSteadyState, None)
+        }
         (false, None) => (Status::Failed, StopReason::NoSteadyState, None),
         (false, Some((best, q))) => {
             let l = match fold {

@@ -82,6 +82,111 @@ fn by_delta3(a: &(f64, f64, f64), b: &(f64, f64, f64)) -> std::cmp::Ordering {
     a.0.total_cmp(&b.0)
 }
 
+/// The steady holds: (δ, a_y cosβ) and (δ, a_y cosβ, β) sorted by δ, and the tests with
+/// their tan β.
+#[derive(Default)]
+struct Branch {
+    steady: Vec<(f64, f64)>,
+    steady_beta: Vec<(f64, f64, f64)>,
+    tests: Vec<(HoldTest, f64)>,
+    /// The δ of the steady holds that started from a ramp state (reached as the ramp did).
+    from_ramp: Vec<f64>,
+}
+
+impl Branch {
+    fn add(&mut self, test: HoldTest, q: f64, from_snapshot: bool) {
+        if from_snapshot {
+            self.from_ramp.push(test.delta_rad);
+        }
+        let (d, a) = (test.delta_rad, test.ay_vf_mps2);
+        self.steady.push((d, a));
+        self.steady.sort_by(by_delta);
+        self.steady_beta.push((d, a, test.beta_rad));
+        self.steady_beta.sort_by(by_delta3);
+        self.tests.push((test, q));
+    }
+
+    /// Drops the steady hold at δ = `delta` (not confirmed from the ramp).
+    fn remove(&mut self, delta: f64) {
+        self.steady.retain(|p| p.0 != delta);
+        self.steady_beta.retain(|p| p.0 != delta);
+        self.tests.retain(|t| t.0.delta_rad != delta);
+    }
+
+    /// The steady hold of the largest a_y,corr (the first of equals), with its tan β.
+    fn best(&self) -> Option<(HoldTest, f64)> {
+        let mut best: Option<(HoldTest, f64)> = None;
+        for &(t, q) in &self.tests {
+            if best.is_none_or(|(b, _)| t.ay_corr_mps2 > b.ay_corr_mps2) {
+                best = Some((t, q));
+            }
+        }
+        best
+    }
+}
+
+/// Most steady holds the confirmation tries, from the top down.
+const CONFIRM_TRIES: usize = 3;
+
+/// The confirmation of the bracket's top from the ramp: what the search reached by steps
+/// from steady state to steady state must also be reached by steering there at the ramp's
+/// rate from straight running, as a planner steers (and as `gggv verify` checks). Near a
+/// fold the basin of a steady state is small, and a car steered there at the ramp's rate
+/// can overshoot it and spin where the search's small steps did not.
+struct Confirm<'a, 'b, M> {
+    snaps: &'a [Snapshot<M>],
+    consts: Consts,
+    cx: &'a Ctx<'b>,
+    work: &'a mut Work,
+    holds_record: Option<&'a mut Vec<TimeSeries>>,
+}
+
+impl<M: VehicleModel> Confirm<'_, '_, M> {
+    /// Confirms the largest steady δ by a hold from the ramp state just below it, the
+    /// steering going on at the ramp's rate; one that is not confirmed leaves the branch
+    /// (and, leaving, lowers the smallest δ the car left), and the next one down is tried.
+    fn top(&mut self, found: &mut Found, branch: &mut Branch, left: &mut f64) {
+        for _ in 0..CONFIRM_TRIES {
+            let Some(&(delta, _)) = branch.steady.last() else {
+                return;
+            };
+            if branch.from_ramp.contains(&delta) {
+                return;
+            }
+            let snap = self
+                .snaps
+                .iter()
+                .rev()
+                .find(|sn| sn.delta <= delta)
+                .unwrap_or(&self.snaps[0]);
+            let move_s = ((delta - snap.delta) / self.cx.ramp_rate).max(0.0);
+            let plant = Plant::resume(&snap.saved, self.consts);
+            let mut series = self.holds_record.as_ref().map(|_| TimeSeries::default());
+            let Some((mut test, end, _)) =
+                hold(&plant, snap.delta, delta, move_s, self.cx, series.as_mut())
+            else {
+                found.cancelled = true;
+                return;
+            };
+            test.from_ramp = true;
+            self.work.model_steps += test.steps;
+            self.work.periods += end.steps - plant.steps;
+            if let (Some(all), Some(series)) = (self.holds_record.as_deref_mut(), series) {
+                all.push(series);
+            }
+            found.holds.push(test);
+            match test.verdict {
+                Verdict::Steady => return,
+                Verdict::Leaving => {
+                    *left = left.min(delta);
+                    branch.remove(delta);
+                }
+                Verdict::Undecided => branch.remove(delta),
+            }
+        }
+    }
+}
+
 /// The steady holds' end states, for the next hold to start from.
 struct Start<M> {
     delta: f64,
@@ -111,9 +216,8 @@ pub(super) fn search<M: VehicleModel>(
     if snaps.is_empty() {
         return found;
     }
-    // (δ, a_y cosβ) of the steady holds (and β), and the smallest not-steady δ.
-    let mut steady: Vec<(f64, f64)> = Vec::new();
-    let mut steady_beta: Vec<(f64, f64, f64)> = Vec::new();
+    // The steady holds, and the smallest not-steady δ.
+    let mut branch = Branch::default();
     let mut hi = delta_end.max(snaps[snaps.len() - 1].delta);
     let mut hi_held = false;
     // The smallest δ the car was seen to leave (an undecided hold is not steady, but may
@@ -144,6 +248,7 @@ pub(super) fn search<M: VehicleModel>(
             .filter(|st| st.delta <= delta)
             .max_by(|a, b| a.delta.total_cmp(&b.delta));
         let resumed;
+        let from_snapshot = from_hold.is_none();
         let (plant, d_start, move_s) = match from_hold {
             Some(st) => {
                 let slow = if cx.ramp_rate > 0.0 {
@@ -175,16 +280,8 @@ pub(super) fn search<M: VehicleModel>(
         }
         found.holds.push(test);
         if test.verdict == Verdict::Steady {
-            steady.push((delta, test.ay_vf_mps2));
-            steady.sort_by(by_delta);
-            steady_beta.push((delta, test.ay_vf_mps2, test.beta_rad));
-            steady_beta.sort_by(by_delta3);
-            if found
-                .best
-                .is_none_or(|(b, _)| test.ay_corr_mps2 > b.ay_corr_mps2)
-            {
-                found.best = Some((test, q));
-            }
+            branch.add(test, q, from_snapshot);
+            found.best = branch.best();
             starts.push(Start { delta, plant: end });
         } else {
             if delta < hi || !hi_held {
@@ -196,6 +293,8 @@ pub(super) fn search<M: VehicleModel>(
                 ghost = test.bottleneck_ay_vf_mps2;
             }
         }
+        let steady = &branch.steady;
+        let steady_beta = &branch.steady_beta;
         let lo = steady.last().map(|p| p.0);
         // The bracket a check can confirm: the largest steady δ and the smallest δ the car was
         // seen to leave (an undecided hold between them is neither).
@@ -204,7 +303,7 @@ pub(super) fn search<M: VehicleModel>(
         // the √-law places the next hold and tells when to stop; the result is the final
         // holds' [`fold_fit`].
         let fit = if hi_held {
-            sqrt_fold(&steady_beta, left.min(delta_end.max(hi)))
+            sqrt_fold(steady_beta, left.min(delta_end.max(hi)))
         } else {
             None
         };
@@ -251,7 +350,7 @@ pub(super) fn search<M: VehicleModel>(
                 }
             }
             Some(lo) => {
-                let (proposal, fold) = propose(&steady, lo, hi, h.ay_rel_tol);
+                let (proposal, fold) = propose(steady, lo, hi, h.ay_rel_tol);
                 match (proposal, fold) {
                     (_, Some((_, af)))
                         if best_vf >= (1.0 - h.ay_rel_tol.min(h.verified_share)) * af =>
@@ -266,11 +365,26 @@ pub(super) fn search<M: VehicleModel>(
             last_fit = credible;
         }
     }
+    if !found.cancelled && cx.ramp_rate > 0.0 {
+        let mut confirm = Confirm {
+            snaps,
+            consts,
+            cx,
+            work,
+            holds_record: holds_record.as_deref_mut(),
+        };
+        confirm.top(&mut found, &mut branch, &mut left);
+        found.best = branch.best();
+        found.bracket = (
+            branch.steady.last().map(|p| p.0),
+            left.is_finite().then_some(left),
+        );
+    }
     if hi_held && !found.cancelled {
         // The fold fit, never above the bottleneck of the car that left (when it is within
         // `fit_rel_tol` below the fit; further below, the fit is not taken).
         found.fold_fit =
-            fold_fit(&steady_beta, left.min(delta_end.max(hi))).and_then(|f| match ghost {
+            fold_fit(&branch.steady_beta, left.min(delta_end.max(hi))).and_then(|f| match ghost {
                 Some(g) if f.ay_vf > g * (1.0 + h.fit_rel_tol) => None,
                 Some(g) if f.ay_vf > g => Some(FoldFit { ay_vf: g, ..f }),
                 _ => Some(f),
@@ -278,4 +392,3 @@ pub(super) fn search<M: VehicleModel>(
     }
     found
 }
-

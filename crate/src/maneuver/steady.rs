@@ -20,6 +20,9 @@ pub(super) struct Trend {
     blocks: u64,
     /// The last [`HISTORY`] block means, oldest first once full (a ring from `blocks`).
     history: [f64; HISTORY],
+    /// (min, max) of the samples of the current block, and of the last complete one.
+    range: (f64, f64),
+    last_range: (f64, f64),
 }
 
 /// The slowest mode of a signal's motion, fitted to its block means.
@@ -47,7 +50,15 @@ impl Trend {
             means: [0.0; 3],
             blocks: 0,
             history: [0.0; HISTORY],
+            range: (f64::INFINITY, f64::NEG_INFINITY),
+            last_range: (f64::INFINITY, f64::NEG_INFINITY),
         }
+    }
+
+    /// The spread (max − min) of the samples of the last complete block: a signal that
+    /// oscillates within its blocks has steady block means but is not steady.
+    pub fn spread(&self) -> f64 {
+        self.last_range.1 - self.last_range.0
     }
 
     /// Adds a sample; `true` when it completed a block.
@@ -55,9 +66,12 @@ impl Trend {
     pub fn push(&mut self, x: f64) -> bool {
         self.sum += x;
         self.n += 1;
+        self.range = (self.range.0.min(x), self.range.1.max(x));
         if self.n < self.block {
             return false;
         }
+        self.last_range = self.range;
+        self.range = (f64::INFINITY, f64::NEG_INFINITY);
         let mean = self.sum * self.inv_block;
         self.means = [self.means[1], self.means[2], mean];
         self.history[(self.blocks % HISTORY as u64) as usize] = mean;
@@ -182,13 +196,6 @@ impl Trend {
     pub fn steady(&self, tol: f64) -> bool {
         self.ready() && self.changes().1.abs() < tol && self.remainder() < tol
     }
-
-    /// Running away: the last change is larger than `tol` and larger than the one before,
-    /// in the same direction.
-    pub fn accelerating(&self, tol: f64) -> bool {
-        let (d1, d2) = self.changes();
-        self.ready() && d2.abs() > tol && d1 * d2 > 0.0 && d2.abs() > d1.abs()
-    }
 }
 
 #[cfg(test)]
@@ -228,7 +235,8 @@ mod tests {
         }
         assert!(t.ready());
         assert!(!t.steady(0.01));
-        assert!(t.accelerating(0.01));
+        let (d1, d2) = t.changes();
+        assert!(d1 * d2 > 0.0 && d2.abs() > d1.abs());
     }
 
     /// A growing exponential has a real dominant mode above 1; a decaying two-mode
@@ -247,13 +255,14 @@ mod tests {
         assert!(g.real && (g.ratio - (0.075f64).exp()).abs() < 1e-9, "{g:?}");
         let m = transient.dominant_mode().unwrap();
         assert!(m.ratio < 1.0, "{m:?}");
-        // Its changes did grow at first: the old "grew twice" rule would have fired.
+        // Its changes did grow at first: a rule on two growing changes would have fired.
         let mut early = Trend::new(1);
         let mut grew = 0;
         for k in 0..5 {
             let t = k as f64 * 0.25;
             early.push(1.0 - 2.0 * (-0.5 * t).exp() + (-1.0 * t).exp());
-            if early.accelerating(1e-6) {
+            let (d1, d2) = early.changes();
+            if early.ready() && d1 * d2 > 0.0 && d2.abs() > d1.abs() {
                 grew += 1;
             }
         }

@@ -75,7 +75,7 @@ pub fn stop_sentence(reason: StopReason, stop: Option<&StopDetail>) -> String {
         ),
         StopReason::StraightUnstable => format!(
             "not open-loop stable near straight running under this load: even a steering step \
-             of a ten-thousandth of a radian runs away{at}"
+             of a ten-thousandth of a radian spins the car{at}"
         ),
         StopReason::DriverOscillation => format!(
             "our driver, not the car: the speed controller kept the car oscillating (checked{at}), \
@@ -88,9 +88,7 @@ pub fn stop_sentence(reason: StopReason, stop: Option<&StopDetail>) -> String {
             "open-loop instability: the yaw error or its rate passed its threshold during the ramp"
                 .to_string()
         }
-        StopReason::SteeringLimit => {
-            "the steering reached its limit before a_y peaked".to_string()
-        }
+        StopReason::SteeringLimit => "the steering reached its limit before a_y peaked".to_string(),
         StopReason::TimeLimit => {
             "our driver, not the car: the run reached its time limit".to_string()
         }
@@ -100,13 +98,11 @@ pub fn stop_sentence(reason: StopReason, stop: Option<&StopDetail>) -> String {
         StopReason::KappaNotSteady => {
             "the response to the gain-test step never became steady".to_string()
         }
-        StopReason::NonFinite => "the simulation diverged: the model's outputs became non-finite".to_string(),
-        StopReason::Diverged => {
-            "the simulation diverged: accelerations passed 10 g".to_string()
+        StopReason::NonFinite => {
+            "the simulation diverged: the model's outputs became non-finite".to_string()
         }
-        StopReason::NoStableSample => {
-            "the ramp was unstable from its first sample".to_string()
-        }
+        StopReason::Diverged => "the simulation diverged: accelerations passed 10 g".to_string(),
+        StopReason::NoStableSample => "the ramp was unstable from its first sample".to_string(),
         StopReason::Cancelled => "cancelled".to_string(),
         StopReason::NoSteadyState => {
             "the stability search found no steering angle the car holds steadily".to_string()

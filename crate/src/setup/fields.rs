@@ -369,6 +369,36 @@ pub const FIELDS: &[FieldInfo] = &[
         "–",
         &[],
     ),
+    field(
+        "maneuver.hold.verified_share",
+        "Fold taken only with a steady hold within the share below it",
+        "–",
+        &[],
+    ),
+    field(
+        "maneuver.substep_margin",
+        "Substeps: share of the model's stable step",
+        "–",
+        &[],
+    ),
+    field(
+        "maneuver.settle_max_s",
+        "Not settled after (then checked with the torque fixed)",
+        "s",
+        &[],
+    ),
+    field(
+        "maneuver.step_tol",
+        "Step check: more substeps above the error",
+        "–",
+        &[],
+    ),
+    field(
+        "maneuver.wheel_limits",
+        "Stop when a wheel locks or spins",
+        "",
+        &[],
+    ),
 ];
 
 /// The [`FieldInfo`] of a setup key.

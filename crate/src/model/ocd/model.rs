@@ -363,7 +363,9 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
             return self.stable_step.h_s;
         }
         let c = self.dynamics.constants();
-        let inertia = self.drivetrain.effective_inertia_kgm2(&self.report.wheel_speed_radps);
+        let inertia = self
+            .drivetrain
+            .effective_inertia_kgm2(&self.report.wheel_speed_radps);
         let speed = v_x.abs().clamp(10.0, 100.0);
         let t_x = 0.3 / speed;
         let sigma = 0.5 / t_x;
