@@ -248,7 +248,10 @@ fn mf52_adaptive_ends_match_a_dense_grid() {
             ax.fold(f64::NEG_INFINITY, f64::max)
         }
     };
-    let lo_d = dense_end(Range::new(-17.5, -15.5, 201), true);
+    // The braking end is where a braked inner wheel starts to lock (`brake_limit`) or no held
+    // δ is steady; before the wheels were watched a locked front-left wheel gave a false
+    // "understeer peak" at a_y cosβ 2.8 m/s² down to −16.4 m/s².
+    let lo_d = dense_end(Range::new(-16.0, -14.0, 201), true);
     let hi_d = dense_end(Range::new(8.0, 9.5, 151), false);
     eprintln!(
         "MF52 ends: adaptive {lo_a} .. {hi_a} ({} runs), dense {lo_d} .. {hi_d}",

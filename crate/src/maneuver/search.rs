@@ -371,7 +371,7 @@ pub(super) fn search<M: VehicleModel>(
             consts,
             cx,
             work,
-            holds_record: holds_record.as_deref_mut(),
+            holds_record,
         };
         confirm.top(&mut found, &mut branch, &mut left);
         found.best = branch.best();

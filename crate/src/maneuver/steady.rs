@@ -249,7 +249,7 @@ mod tests {
         for k in 0..12 {
             let t = k as f64 * 0.25;
             grow.push(1e-3 * (0.3 * t).exp());
-            transient.push(1.0 - 2.0 * (-0.5 * t).exp() + (-1.0 * t).exp());
+            transient.push(1.0 - 2.0 * (-0.5 * t).exp() + (-t).exp());
         }
         let g = grow.dominant_mode().unwrap();
         assert!(g.real && (g.ratio - (0.075f64).exp()).abs() < 1e-9, "{g:?}");
@@ -260,7 +260,7 @@ mod tests {
         let mut grew = 0;
         for k in 0..5 {
             let t = k as f64 * 0.25;
-            early.push(1.0 - 2.0 * (-0.5 * t).exp() + (-1.0 * t).exp());
+            early.push(1.0 - 2.0 * (-0.5 * t).exp() + (-t).exp());
             let (d1, d2) = early.changes();
             if early.ready() && d1 * d2 > 0.0 && d2.abs() > d1.abs() {
                 grew += 1;

@@ -3,8 +3,20 @@
 
 use super::{RunResult, StopDetail, StopReason};
 
-/// The wheels of a stop, in words: "front wheels", "rear-left wheel", "all four wheels".
-fn wheels(names: &[String]) -> String {
+/// The wheels of a stop as the subject of a sentence, and whether it is plural: "the front
+/// wheels", "the rear-left wheel", "all four wheels".
+fn wheels(names: &[String]) -> (String, bool) {
+    let text = wheel_words(names);
+    let plural = names.len() != 1;
+    if text.starts_with("all ") {
+        (text, plural)
+    } else {
+        (format!("the {text}"), plural)
+    }
+}
+
+/// The wheels in words: "front wheels", "rear-left wheel", "all four wheels".
+fn wheel_words(names: &[String]) -> String {
     let has = |n: &str| names.iter().any(|w| w == n);
     let front = has("FL") && has("FR");
     let rear = has("RL") && has("RR");
@@ -49,20 +61,22 @@ pub fn stop_sentence(reason: StopReason, stop: Option<&StopDetail>) -> String {
     let named = stop.filter(|d| !d.wheels.is_empty());
     match reason {
         StopReason::BrakeLimit => match named {
-            Some(d) => format!(
-                "beyond the braking limit: the {} lock{at}",
-                wheels(&d.wheels)
-            ),
+            Some(d) => {
+                let (who, plural) = wheels(&d.wheels);
+                let verb = if plural { "lock" } else { "locks" };
+                format!("beyond the braking limit: {who} {verb}{at}")
+            }
             None => format!(
                 "beyond the braking limit: with the brake torque held fixed (from{at}) the car \
                  keeps oscillating instead of settling; it cannot hold this deceleration"
             ),
         },
         StopReason::TractionLimit => match named {
-            Some(d) => format!(
-                "beyond the traction limit: the {} spin{at}",
-                wheels(&d.wheels)
-            ),
+            Some(d) => {
+                let (who, plural) = wheels(&d.wheels);
+                let verb = if plural { "spin" } else { "spins" };
+                format!("beyond the traction limit: {who} {verb}{at}")
+            }
             None => format!(
                 "beyond the traction limit: with the drive torque held fixed (from{at}) the car \
                  keeps oscillating, its driven wheels spinning up and gripping in turn; it cannot \
@@ -107,5 +121,43 @@ pub fn stop_sentence(reason: StopReason, stop: Option<&StopDetail>) -> String {
         StopReason::NoSteadyState => {
             "the stability search found no steering angle the car holds steadily".to_string()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn detail(wheels: &[&str]) -> StopDetail {
+        StopDetail {
+            t_s: 1.25,
+            wheels: wheels.iter().map(|w| w.to_string()).collect(),
+        }
+    }
+
+    #[test]
+    fn sentences_name_the_wheels_and_the_time() {
+        let s = |r, w: &[&str]| stop_sentence(r, Some(&detail(w)));
+        assert_eq!(
+            s(StopReason::BrakeLimit, &["FL", "FR"]),
+            "beyond the braking limit: the front wheels lock at 1.2 s"
+        );
+        assert_eq!(
+            s(StopReason::BrakeLimit, &["FL"]),
+            "beyond the braking limit: the front-left wheel locks at 1.2 s"
+        );
+        assert_eq!(
+            s(StopReason::BrakeLimit, &["FL", "FR", "RL", "RR"]),
+            "beyond the braking limit: all four wheels lock at 1.2 s"
+        );
+        assert_eq!(
+            s(StopReason::TractionLimit, &["RL", "RR"]),
+            "beyond the traction limit: the rear wheels spin at 1.2 s"
+        );
+        assert_eq!(
+            s(StopReason::TractionLimit, &["RR", "FR"]),
+            "beyond the traction limit: the rear-right and front-right wheels spin at 1.2 s"
+        );
+        assert!(stop_sentence(StopReason::TractionLimit, None).contains("oscillating"));
     }
 }

@@ -1,0 +1,229 @@
+//! The planner grid's corners (planner-grid issue, "What it must show").
+//!
+//! - (v 10, g̃ 34.3, a_x 0) and (v 90, g̃ 34.3, a_x −10): feasible, and within 1 % of the
+//!   largest steady a_y cosβ of a held-steering scan at 0.5 ms (the `gggv verify` hold:
+//!   settled straight running, δ raised, held 60 s, steady when over the last 15 s a_y cosβ
+//!   moves less than 0.005 m/s², β less than 5e-4 rad and ψ̇ = a_y / (v cosβ) within
+//!   0.01 rad/s), bisected to 2e-4 of δ;
+//! - (v 10, g̃ 19.6, a_x 10): infeasible at the traction limit, explained by the model's own
+//!   equations: along a slow continuation of straight running at v = 10 m/s, g̃ = 19.6 from
+//!   a_x = 0 (a PI speed loop, 0.5 ms, no part of gggv's driver), the Jacobian of the
+//!   continuous right-hand side gets an eigenvalue with a positive real part before a_x
+//!   reaches 10 m/s²: straight running there is not stable at fixed torque (a wheel-hop mode
+//!   of the driven axle at about 23 Hz);
+//! - the step-size independence on a corner subset: halving the control period and the
+//!   integration tolerances moves no feasible limit by more than 0.3 %.
+
+use gggv::maneuver::{held_steering, HeldSpec, Status, StopReason, Target};
+use gggv::model::ocd::{state, OcdModel};
+use gggv::model::{InitialState, Inputs, VehicleModel};
+use gggv::setup::Setup;
+use gggv::sweep;
+use nalgebra::DMatrix;
+
+fn mf52() -> Setup {
+    Setup::from_text("{}", "test", Some("ocd-mf52"), None).unwrap()
+}
+
+fn target(v: f64, gz: f64, ax: f64) -> Target {
+    Target {
+        gz_mps2: gz,
+        mu: 1.0,
+        v_mps: v,
+        ax_mps2: ax,
+    }
+}
+
+/// The largest steady a_y cosβ of held-steering tests at 0.5 ms around `delta` (a bracket
+/// from ±5 % steps, bisected to 2e-4 relative width).
+fn held_scan(t: &Target, delta: f64, rate: Option<f64>) -> f64 {
+    let mut setup = mf52();
+    setup.maneuver.dt_s = 0.0005;
+    let model = OcdModel::builtin("ocd-mf52").unwrap();
+    let spec = HeldSpec::default();
+    let held = |d: f64| {
+        held_steering(
+            &model,
+            t,
+            &setup.maneuver,
+            &setup.drive,
+            &spec.at_rate(d, rate),
+            d,
+        )
+    };
+    let (mut lo, mut hi) = (delta, delta);
+    let mut best = loop {
+        let h = held(lo);
+        if h.steady {
+            break h.ay_vf_mps2;
+        }
+        hi = lo;
+        lo *= 0.95;
+    };
+    if hi == lo {
+        loop {
+            hi *= 1.05;
+            let h = held(hi);
+            if !h.steady || h.ay_vf_mps2 < 0.9 * best {
+                break;
+            }
+            lo = hi;
+            best = h.ay_vf_mps2;
+        }
+    }
+    while hi - lo > 2e-4 * hi {
+        let mid = 0.5 * (lo + hi);
+        let h = held(mid);
+        if h.steady && h.ay_vf_mps2 >= 0.9 * best {
+            lo = mid;
+            best = best.max(h.ay_vf_mps2);
+        } else {
+            hi = mid;
+        }
+    }
+    best
+}
+
+fn corner(v: f64, gz: f64, ax: f64) {
+    let t = target(v, gz, ax);
+    let (r, _) = sweep::run_single(&mf52(), &t).unwrap();
+    assert!(r.status.is_feasible(), "{r:?}");
+    let reported = r.ay_vf_mps2.unwrap();
+    let delta = r.limit.as_ref().unwrap().delta_rad;
+    let scan = held_scan(&t, delta, r.delta_rate_radps);
+    let diff = (reported - scan) / scan;
+    eprintln!(
+        "v {v}, g̃ {gz}, a_x {ax}: reported {reported:.4}, held scan {scan:.4} ({:+.2} %)",
+        100.0 * diff
+    );
+    assert!(diff.abs() < 0.01, "reported {reported}, held scan {scan}");
+}
+
+#[test]
+fn low_speed_high_load_straight_running_is_feasible_and_right() {
+    corner(10.0, 34.3, 0.0);
+}
+
+#[test]
+fn high_speed_high_load_braking_is_right() {
+    corner(90.0, 34.3, -10.0);
+}
+
+/// The largest real part of the eigenvalues of the model's continuous equations at its
+/// state, positions and yaw angle left out (they feed nothing back).
+fn growth_rate(m: &OcdModel) -> (f64, f64) {
+    let x = *m.state();
+    let keep: Vec<usize> = (0..state::N)
+        .filter(|&i| i != state::X && i != state::Y && i != state::PSI)
+        .collect();
+    let n = keep.len();
+    let mut j = DMatrix::<f64>::zeros(n, n);
+    for (c, &i) in keep.iter().enumerate() {
+        let h = 1e-7 * x[i].abs().max(1e-3);
+        let (mut xp, mut xm) = (x, x);
+        xp[i] += h;
+        xm[i] -= h;
+        let (fp, fm) = (m.derivative(&xp), m.derivative(&xm));
+        for (r, &k) in keep.iter().enumerate() {
+            j[(r, c)] = (fp[k] - fm[k]) / (2.0 * h);
+        }
+    }
+    j.complex_eigenvalues()
+        .iter()
+        .map(|e| (e.re, e.im.abs()))
+        .fold(
+            (f64::NEG_INFINITY, 0.0),
+            |m, e| if e.0 > m.0 { e } else { m },
+        )
+}
+
+#[test]
+fn the_traction_limit_at_low_speed_and_high_load_is_the_cars() {
+    let t = target(10.0, 19.6, 10.0);
+    let (r, _) = sweep::run_single(&mf52(), &t).unwrap();
+    assert_eq!(
+        (r.status, r.stop_reason),
+        (Status::Infeasible, StopReason::TractionLimit),
+        "{r:?}"
+    );
+    assert!(r.steps < 20_000, "ended early: {} steps", r.steps);
+
+    // The continuation: straight running at 10 m/s, g̃ = 19.6, a_x rising 0 → 10 over 40 s.
+    let mut m = OcdModel::builtin("ocd-mf52").unwrap();
+    let (rf, rr) = m.rolling_radii_m();
+    let v = 10.0;
+    m.reset(&InitialState {
+        v_x_mps: v,
+        wheel_speed_radps: [v / rf, v / rf, v / rr, v / rr],
+    });
+    let mass = m.mass_kg();
+    let dt = 0.0005;
+    let (mut integral, mut time) = (0.0f64, 0.0f64);
+    let mut onset = None;
+    let mut next = 1.0;
+    while time < 40.0 && onset.is_none() {
+        let ax = 10.0 * time / 40.0;
+        let gz = 9.81 + (19.6 - 9.81) * (time / 3.0).min(1.0);
+        let o = m.outputs();
+        let e = v - (o.v_x_mps * o.v_x_mps + o.v_y_mps * o.v_y_mps).sqrt();
+        integral += e * dt;
+        let torque = mass * ax * rr + 1000.0 * e + 800.0 * integral;
+        m.set_inputs(&Inputs {
+            steering_rad: 0.0,
+            wheel_torque_nm: [0.0, 0.0, 0.5 * torque, 0.5 * torque],
+            ext_force_x_n: -mass * ax,
+            ext_force_z_n: -mass * (gz - 9.81),
+        });
+        m.step(dt);
+        time += dt;
+        if time >= next {
+            next += 1.0;
+            let (re, im) = growth_rate(&m);
+            if re > 0.0 {
+                onset = Some((ax, im));
+            }
+        }
+    }
+    let (ax, im) = onset.expect("straight running stays stable up to a_x = 10");
+    eprintln!(
+        "straight running unstable from a_x = {ax:.2} m/s² ({:.1} Hz)",
+        im / std::f64::consts::TAU
+    );
+    assert!(ax < 10.0 && im > 0.0, "{ax} {im}");
+}
+
+/// Halving the control period and the tolerances of the integration (the substeps' share
+/// of the stable step, the step check's error) moves no feasible limit of a corner subset
+/// of the 54-run grid by more than 0.3 %.
+#[test]
+fn limits_do_not_depend_on_the_step() {
+    let points = [
+        (10.0, 34.3, 0.0),
+        (90.0, 34.3, 0.0),
+        (50.0, 4.9, 0.0),
+        (90.0, 19.6, -10.0),
+    ];
+    let base = mf52();
+    let mut fine = mf52();
+    fine.maneuver.dt_s = base.maneuver.dt_s / 2.0;
+    fine.maneuver.substep_margin = base.maneuver.substep_margin / 2.0;
+    fine.maneuver.step_tol = base.maneuver.step_tol / 2.0;
+    for (v, gz, ax) in points {
+        let t = target(v, gz, ax);
+        let (a, _) = sweep::run_single(&base, &t).unwrap();
+        let (b, _) = sweep::run_single(&fine, &t).unwrap();
+        assert_eq!(
+            a.status.is_feasible(),
+            b.status.is_feasible(),
+            "{a:?} {b:?}"
+        );
+        if let (Some(x), Some(y)) = (a.ay_corr_mps2, b.ay_corr_mps2) {
+            let d = (x - y) / y;
+            eprintln!(
+                "v {v}, g̃ {gz}, a_x {ax}: {x:.5} at 2 ms, {y:.5} at 1 ms ({:+.3} %)",
+                100.0 * d
+            );
+            assert!(d.abs() <= 0.003, "{x} {y}");
+        }
+    }
+}
