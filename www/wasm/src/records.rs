@@ -1,16 +1,21 @@
 //! Plain numbers the worker posts to the page: one fixed-stride record per run ([`Field`]:
-//! its layout, given to the page by `recordLayout()`), the status and phase codes (their
-//! names by `statusNames()` and `phaseNames()`, from the core's enums), and the columns of a
-//! single run's time series.
+//! its layout, given to the page by `recordLayout()`), the status, stop-reason and phase codes
+//! (their names by `statusNames()`, `stopReasonNames()` and `phaseNames()`, from the core's
+//! enums), why a record's run stopped in the core's words (`stopSentence`), and the columns
+//! of a single run's time series and of its held-steering tests.
 
-use gggv::maneuver::{Phase, RunResult, Sample, Status, StopReason, TimeSeries};
+use gggv::maneuver::{
+    Phase, RunResult, Sample, Status, StopDetail, StopReason, TimeSeries, Verdict,
+};
+use gggv::model::WHEELS;
 use serde::Serialize;
 use strum::{EnumCount, VariantArray, VariantNames};
 use wasm_bindgen::prelude::*;
 
 /// The values of a run's record, in record order: the one place the page's record layout is
 /// written. Rust reads it as `record[Field::X as usize]`, the page through `recordLayout()`
-/// (each field's name is its `RunResult`/`Target` JSON name, its offset its position here).
+/// (each field's name is its `RunResult`/`Target` JSON name, its offset its position here;
+/// `stop_t_s` and `stop_wheels` are `stop.t_s` and `stop.wheels`, the latter as a bit mask).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, strum::IntoStaticStr, VariantArray, EnumCount)]
 #[strum(serialize_all = "snake_case")]
 pub enum Field {
@@ -36,6 +41,16 @@ pub enum Field {
     SimulatedS,
     /// μ.
     Mu,
+    /// The stop-reason code: the index of the reason in `stopReasonNames()` ([`StopReason`]
+    /// order).
+    StopReason,
+    /// When the stop reason was first seen [s] (`stop.t_s`; NaN when the run has no
+    /// [`StopDetail`]).
+    #[strum(serialize = "stop_t_s")]
+    StopTS,
+    /// The wheels of the stop (`stop.wheels`) as a bit mask: bit i for `WHEELS[i]` (FL, FR,
+    /// RL, RR); 0 when none.
+    StopWheels,
 }
 
 /// Values per run.
@@ -58,6 +73,9 @@ impl Field {
             Field::Steps => r.steps as f64,
             Field::SimulatedS => r.simulated_s,
             Field::Mu => t.mu,
+            Field::StopReason => f64::from(r.stop_reason as u8),
+            Field::StopTS => r.stop.as_ref().map_or(nan, |d| d.t_s),
+            Field::StopWheels => r.stop.as_ref().map_or(0.0, |d| f64::from(wheel_mask(d))),
         }
     }
 
@@ -78,6 +96,43 @@ pub fn status_of(code: f64) -> Option<Status> {
     (code.is_finite() && code >= 0.0 && i as f64 == code)
         .then(|| <Status as VariantArray>::VARIANTS.get(i).copied())
         .flatten()
+}
+
+/// The wheels of `d` as a bit mask: bit i for `WHEELS[i]`.
+pub fn wheel_mask(d: &StopDetail) -> u8 {
+    WHEELS
+        .iter()
+        .enumerate()
+        .filter(|(_, w)| d.wheels.iter().any(|n| n == *w))
+        .fold(0, |m, (i, _)| m | 1 << i)
+}
+
+/// Why a record's run stopped, in the core's sentence ([`gggv::maneuver::stop_sentence`]):
+/// from its `stop_reason` code, `stop_t_s` (NaN: no stop detail) and `stop_wheels` mask, so
+/// the g-g slice's hover says what the single-run inspector and `gggv run` say.
+#[wasm_bindgen(js_name = stopSentence)]
+pub fn stop_sentence(reason: f64, t_s: f64, wheels: f64) -> Result<String, JsError> {
+    sentence_of(reason, t_s, wheels)
+        .ok_or_else(|| JsError::new(&format!("{reason} is no stop-reason code")))
+}
+
+/// [`stop_sentence`] (`None` for a code that is no stop reason).
+pub fn sentence_of(reason: f64, t_s: f64, wheels: f64) -> Option<String> {
+    let i = reason as usize;
+    let reason = (reason.is_finite() && reason >= 0.0 && i as f64 == reason)
+        .then(|| <StopReason as VariantArray>::VARIANTS.get(i).copied())
+        .flatten()?;
+    let mask = if wheels.is_finite() { wheels as u32 } else { 0 };
+    let detail = t_s.is_finite().then(|| StopDetail {
+        t_s,
+        wheels: WHEELS
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| mask & (1 << i) != 0)
+            .map(|(_, w)| w.to_string())
+            .collect(),
+    });
+    Some(gggv::maneuver::stop_sentence(reason, detail.as_ref()))
 }
 
 /// Appends the record of `r`.
@@ -137,12 +192,63 @@ fn names(list: &[&str]) -> Vec<String> {
     list.iter().map(|s| s.to_string()).collect()
 }
 
-/// One run's time series, column by column, for the inspector.
+/// One run's time series, column by column, and its held-steering tests, for the inspector.
 #[wasm_bindgen]
 pub struct SingleRun {
     result: String,
+    stop_sentence: String,
     columns: Vec<Vec<f64>>,
     phase: Vec<u8>,
+    holds: Vec<f64>,
+}
+
+/// The verdict code of a hold in [`SingleRun::holds`]: its index in `verdictNames()`.
+pub fn verdict_code(v: Verdict) -> u8 {
+    match v {
+        Verdict::Steady => 0,
+        Verdict::Leaving => 1,
+        Verdict::Undecided => 2,
+    }
+}
+
+/// The verdicts by verdict code (serde's names: steady, leaving, undecided).
+pub const VERDICTS: [Verdict; 3] = [Verdict::Steady, Verdict::Leaving, Verdict::Undecided];
+
+/// The verdict names by verdict code (a hold's `verdict` in the run's JSON is one of them).
+#[wasm_bindgen(js_name = verdictNames)]
+pub fn verdict_names() -> Vec<String> {
+    VERDICTS
+        .iter()
+        .map(|v| {
+            serde_json::to_value(v)
+                .ok()
+                .and_then(|j| j.as_str().map(String::from))
+                .expect("a verdict serialises as its name")
+        })
+        .collect()
+}
+
+/// Values before each hold's samples in [`SingleRun::holds`]: n, δ, verdict code.
+pub const HOLD_HEADER: usize = 3;
+
+/// The held-steering tests of `r` with their series (`ts.holds`, in the same order), flat:
+/// for each hold `n`, its held δ [rad], its verdict code, then its `n` sample times [s]
+/// (from 0 at the hold's start), then its `n` values of a_y·cosβ [m/s²].
+pub fn holds_flat(r: &RunResult, ts: &TimeSeries) -> Vec<f64> {
+    let tests = r.limit.as_ref().map_or(&[][..], |l| &l.holds[..]);
+    let mut out = Vec::new();
+    for (test, series) in tests.iter().zip(&ts.holds) {
+        let s = &series.samples;
+        let t0 = s.first().map_or(0.0, |s| s.t_s);
+        out.extend([
+            s.len() as f64,
+            test.delta_rad,
+            f64::from(verdict_code(test.verdict)),
+        ]);
+        out.extend(s.iter().map(|s| s.t_s - t0));
+        out.extend(s.iter().map(|s| s.ay_mps2 * s.beta_rad.cos()));
+    }
+    out
 }
 
 /// The columns of a [`SingleRun`], in column order: each named by its `Sample` JSON name.
@@ -196,8 +302,10 @@ pub fn series(r: &RunResult, ts: &TimeSeries) -> SingleRun {
         .collect();
     SingleRun {
         result: serde_json::to_string(r).expect("serialises"),
+        stop_sentence: r.stop_sentence(),
         columns,
         phase: ts.samples.iter().map(|s| phase_code(s.phase)).collect(),
+        holds: holds_flat(r, ts),
     }
 }
 
@@ -207,6 +315,18 @@ impl SingleRun {
     #[wasm_bindgen(getter)]
     pub fn result(&self) -> String {
         self.result.clone()
+    }
+
+    /// Why the run stopped, in the core's sentence ([`RunResult::stop_sentence`]).
+    #[wasm_bindgen(getter, js_name = stopSentence)]
+    pub fn stop_sentence(&self) -> String {
+        self.stop_sentence.clone()
+    }
+
+    /// The held-steering tests with their series, flat (what `drawHolds` takes; see
+    /// [`holds_flat`]); empty for a run without a stability search.
+    pub fn holds(&self) -> Vec<f64> {
+        self.holds.clone()
     }
 
     /// Column names, in the order of [`SingleRun::column`].
@@ -273,7 +393,7 @@ mod tests {
             status_names(),
             ["understeer", "oversteer", "infeasible", "failed"]
         );
-        assert_eq!(phase_names()[6], "hold");
+        assert_eq!(phase_names().last().map(String::as_str), Some("hold"));
         assert!(stop_reason_names().contains(&"no_steady_state".to_string()));
         assert_eq!(FrictionAxles::NAMES, ["both", "front", "rear"]);
         for (i, &s) in <Status as VariantArray>::VARIANTS.iter().enumerate() {
@@ -311,12 +431,31 @@ mod tests {
         for (i, name) in fields.iter().enumerate() {
             let name = name.as_str().unwrap();
             assert_eq!(layout["offsets"][name], i, "{name}");
-            let value = json.get(name).or(json["target"].get(name));
+            // `stop_t_s` and `stop_wheels` are `stop.t_s` and `stop.wheels`.
+            let value = match name.strip_prefix("stop_") {
+                Some(key @ ("t_s" | "wheels")) => json["stop"].get(key),
+                _ => json.get(name).or(json["target"].get(name)),
+            };
+            let (null, none) = (serde_json::Value::Null, serde_json::json!([]));
+            let value = value.or(match name {
+                // A run without a stop detail.
+                "stop_t_s" => Some(&null),
+                "stop_wheels" => Some(&none),
+                _ => None,
+            });
             let value = value.unwrap_or_else(|| panic!("{name} is no field of a run's JSON"));
+            let names = if name == "status" {
+                status_names()
+            } else {
+                stop_reason_names()
+            };
             let expected = match value {
-                serde_json::Value::String(s) => {
-                    status_names().iter().position(|n| n == s).unwrap() as f64
-                }
+                serde_json::Value::String(s) => names.iter().position(|n| n == s).unwrap() as f64,
+                serde_json::Value::Array(wheels) => wheels
+                    .iter()
+                    .map(|w| 1 << WHEELS.iter().position(|n| w == n).unwrap())
+                    .sum::<u32>()
+                    .into(),
                 v => v.as_f64().unwrap_or(f64::NAN),
             };
             assert_eq!(record[i].to_bits(), expected.to_bits(), "{name}");
@@ -368,12 +507,13 @@ mod tests {
             .collect()
     }
 
-    /// The page's texts are keyed by the Rust names: a stop reason each, a phase each (the
-    /// held-steering tests have their own note), and the page reads no record by a number.
+    /// The page's texts are keyed by the Rust names: a phase each (the held-steering tests
+    /// have their own note), no stop reason (those are the core's sentences), and the page
+    /// reads no record by a number.
     #[test]
     fn the_pages_texts_are_keyed_by_the_rust_names() {
         let charts = include_str!("../../charts.js");
-        assert_eq!(js_keys(charts, "STOP_REASONS"), stop_reason_names());
+        assert!(!charts.contains("STOP_REASONS"));
         let explained: Vec<String> = phase_names().into_iter().filter(|p| p != "hold").collect();
         assert_eq!(js_keys(charts, "PHASES"), explained);
         for js in [
@@ -392,5 +532,101 @@ mod tests {
             }
             assert!(!js.contains("recordStride"));
         }
+    }
+
+    /// Runs one point of MF52 (with its time series).
+    fn mf52(v: f64, ax: f64) -> (RunResult, TimeSeries) {
+        let json = format!(
+            r#"{{"model": "ocd-mf52", "grid": {{"gz": "9.81", "v": "{v}", "ax": "{ax}"}}}}"#
+        );
+        let setup = gggv::setup::Setup::from_text(&json, "test", None, None).unwrap();
+        let prepared = gggv::sweep::Prepared::new(&setup).unwrap();
+        let mut ts = TimeSeries::default();
+        let r = prepared.run_one(0, Some(&mut ts), None);
+        (r, ts)
+    }
+
+    /// The sentence the hover builds from a record is the core's for the run: reason, time
+    /// and wheels go through the record intact (MF52 at a_x = −25 locks its wheels).
+    #[test]
+    fn a_records_stop_sentence_is_the_runs() {
+        let (r, _) = mf52(30.0, -25.0);
+        assert_eq!(r.stop_reason, StopReason::BrakeLimit);
+        let d = r.stop.as_ref().expect("a brake-limit run says when");
+        assert!(!d.wheels.is_empty());
+        let mut record = Vec::new();
+        push(&mut record, &r);
+        let sentence = sentence_of(
+            Field::StopReason.in_record(&record),
+            Field::StopTS.in_record(&record),
+            Field::StopWheels.in_record(&record),
+        );
+        assert_eq!(sentence.as_deref(), Some(r.stop_sentence().as_str()));
+        assert!(r.stop_sentence().starts_with("beyond the braking limit"));
+        // Every wheel set, with and without a time, and a run without a stop detail.
+        for mask in 0..16u8 {
+            let detail = StopDetail {
+                t_s: 1.25,
+                wheels: WHEELS
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| mask & (1 << i) != 0)
+                    .map(|(_, w)| w.to_string())
+                    .collect(),
+            };
+            assert_eq!(wheel_mask(&detail), mask);
+            for reason in <StopReason as VariantArray>::VARIANTS {
+                let code = f64::from(*reason as u8);
+                assert_eq!(
+                    sentence_of(code, 1.25, f64::from(mask)).unwrap(),
+                    gggv::maneuver::stop_sentence(*reason, Some(&detail))
+                );
+                assert_eq!(
+                    sentence_of(code, f64::NAN, 0.0).unwrap(),
+                    gggv::maneuver::stop_sentence(*reason, None)
+                );
+            }
+        }
+        assert_eq!(sentence_of(f64::NAN, 0.0, 0.0), None);
+        assert_eq!(sentence_of(99.0, 0.0, 0.0), None);
+    }
+
+    /// The holds of an oversteer run reach the page in order, each with its δ, verdict and
+    /// series from t = 0, a_y·cosβ of its samples (MF52 at v = 30, a_x = −9).
+    #[test]
+    fn the_holds_reach_the_page_with_their_series() {
+        let (r, ts) = mf52(30.0, -9.0);
+        let tests = &r.limit.as_ref().expect("a limit").holds;
+        assert!(tests.len() >= 3, "{} holds", tests.len());
+        assert_eq!(ts.holds.len(), tests.len());
+        let flat = series(&r, &ts).holds();
+        let mut at = 0;
+        for (test, series) in tests.iter().zip(&ts.holds) {
+            let n = flat[at] as usize;
+            assert_eq!(n, series.samples.len());
+            assert!(n > 10);
+            assert_eq!(flat[at + 1], test.delta_rad);
+            let verdict = VERDICTS[flat[at + 2] as usize];
+            assert_eq!(verdict, test.verdict);
+            let t = &flat[at + HOLD_HEADER..at + HOLD_HEADER + n];
+            let ay = &flat[at + HOLD_HEADER + n..at + HOLD_HEADER + 2 * n];
+            assert_eq!(t[0], 0.0);
+            assert!(t.windows(2).all(|w| w[1] > w[0]));
+            assert!(
+                (t[n - 1] - test.held_s).abs() < 0.05,
+                "{} vs {}",
+                t[n - 1],
+                test.held_s
+            );
+            let last = series.samples[n - 1];
+            assert_eq!(ay[n - 1], last.ay_mps2 * last.beta_rad.cos());
+            assert!((ay[n - 1] - test.ay_vf_mps2).abs() < 0.05 * test.ay_vf_mps2.abs().max(1.0));
+            at += HOLD_HEADER + 2 * n;
+        }
+        assert_eq!(at, flat.len());
+        assert_eq!(verdict_names(), ["steady", "leaving", "undecided"]);
+        // A run without a search has none.
+        let (r, ts) = mf52(30.0, -25.0);
+        assert!(series(&r, &ts).holds().is_empty());
     }
 }
