@@ -4,6 +4,7 @@
 
 mod diff;
 mod gg;
+mod holds;
 mod kappa;
 mod surface;
 mod timeseries;
@@ -312,6 +313,15 @@ pub(crate) struct DiffOptions {
     pub speeds: Vec<f64>,
 }
 
+/// Options of the held-steering tests' chart.
+#[derive(Clone, Debug, Default, Deserialize)]
+pub(crate) struct HoldsOptions {
+    /// The limit the search found, as a_y·cosβ [m/s²] (the run's `ay_vf_mps2`), drawn as a
+    /// dashed line; none for a run without one.
+    #[serde(default)]
+    pub limit_ay_vf_mps2: Option<f64>,
+}
+
 fn parse<T: for<'de> Deserialize<'de>>(json: &str, what: &str) -> Result<T, JsError> {
     serde_json::from_str(json).map_err(|e| JsError::new(&format!("bad {what} options: {e}")))
 }
@@ -480,6 +490,28 @@ pub fn svg_time_series(
     to_svg(width, height, |a| timeseries::draw(a, columns, phase))
 }
 
+/// A single run's held-steering tests on a canvas: `holds` is `SingleRun.holds()`. Returns
+/// the mapping, title and `lines` (each hold's `delta_rad`, `verdict`, `samples`, `label`, in
+/// hold order) as JSON.
+#[wasm_bindgen(js_name = drawHolds)]
+pub fn draw_holds(
+    canvas: web_sys::HtmlCanvasElement,
+    holds: &[f64],
+    options: &str,
+) -> Result<String, JsError> {
+    let o: HoldsOptions = parse(options, "hold")?;
+    let lines = holds::parse(holds).map_err(|e| JsError::new(&e))?;
+    on_canvas(canvas, |a| holds::draw(a, &lines, &o))
+}
+
+/// A single run's held-steering tests as SVG.
+#[wasm_bindgen(js_name = svgHolds)]
+pub fn svg_holds(holds: &[f64], options: &str, width: u32, height: u32) -> Result<String, JsError> {
+    let o: HoldsOptions = parse(options, "hold")?;
+    let lines = holds::parse(holds).map_err(|e| JsError::new(&e))?;
+    to_svg(width, height, |a| holds::draw(a, &lines, &o))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -541,5 +573,54 @@ mod tests {
                 m.title
             );
         }
+    }
+
+    /// The hold chart draws one line per hold of an oversteer run, in its verdict's colour,
+    /// each labelled with its held δ (MF52 at v = 30, a_x = −9).
+    #[test]
+    fn the_hold_chart_draws_every_hold() {
+        let setup = gggv::setup::Setup::from_text(
+            r#"{"model": "ocd-mf52", "grid": {"gz": "9.81", "v": "30", "ax": "-9"}}"#,
+            "test",
+            None,
+            None,
+        )
+        .unwrap();
+        let prepared = gggv::sweep::Prepared::new(&setup).unwrap();
+        let mut ts = gggv::maneuver::TimeSeries::default();
+        let r = prepared.run_one(0, Some(&mut ts), None);
+        let flat = crate::records::series(&r, &ts).holds();
+        let lines = holds::parse(&flat).unwrap();
+        let tests = &r.limit.as_ref().unwrap().holds;
+        assert_eq!(lines.len(), tests.len());
+        let o = HoldsOptions {
+            limit_ay_vf_mps2: r.ay_vf_mps2,
+        };
+        let mut svg = String::new();
+        let drawn = {
+            let area = SVGBackend::with_string(&mut svg, (900, 500)).into_drawing_area();
+            holds::draw(area, &lines, &o).unwrap()
+        };
+        assert_eq!(drawn.lines.len(), tests.len());
+        for (k, (line, test)) in drawn.lines.iter().zip(tests).enumerate() {
+            assert_eq!(line.delta_rad, test.delta_rad);
+            let verdict = serde_json::to_value(test.verdict).unwrap();
+            assert_eq!(line.verdict, verdict.as_str().unwrap());
+            assert!(svg.contains(&format!("\n{}: δ = {:.6} rad\n", k + 1, test.delta_rad)));
+        }
+        // One polyline per hold and per legend entry, in the verdicts' colours.
+        let count = |rgb: &str| svg.matches(&format!("stroke=\"{rgb}\"")).count();
+        let steady = tests
+            .iter()
+            .filter(|h| h.verdict == gggv::maneuver::Verdict::Steady);
+        assert!(count("#009E73") > steady.count());
+        assert!(count("#D55E00") > 0);
+        assert!(svg.contains("the limit found: a_y·cosβ = "));
+        assert!(drawn.mapping.x[0] == 0.0 && drawn.mapping.y[1] > 7.0);
+        // Nothing to draw is no error.
+        let mut empty = String::new();
+        let area = SVGBackend::with_string(&mut empty, (900, 500)).into_drawing_area();
+        assert!(holds::draw(area, &[], &HoldsOptions::default()).is_ok());
+        assert!(holds::parse(&[3.0, 0.01]).is_err());
     }
 }
