@@ -58,12 +58,13 @@ export function wireDownloads(card, canvas, name, svg) {
 /** Plain explanations of the phases of one run, for teaching, by phase name (the names of
  *  `phaseNames()`, the Rust `Phase` enum's; a wasm test checks each key is one): [title, text]. */
 export const PHASES = {
-  settle: ['Settle', 'The external forces F_x,ext = −m·a_x and F_z,ext = −m·(g̃ − 9.81) ramp in while the speed PID holds v. The tires now carry the loads of the target accelerations, but the car does not speed up or slow down.'],
+  settle: ['Settle', 'The external forces F_x,ext = −m·a_x and F_z,ext = −m·(g̃ − 9.81) ramp in while the speed PID holds v. The tires now carry the loads of the target accelerations, but the car does not speed up or slow down. Should braked wheels lock or driven wheels spin, the target is beyond the tires\' braking or traction limit and the run stops.'],
+  settle_check: ['Settle check', 'The car did not settle in time. The speed PID\'s torque is held fixed for a while to tell the car from the driver: if the car keeps oscillating with its inputs fixed, it cannot hold this a_x at this speed (a braking or traction limit); if the oscillation dies out, the controller drove it, and the settle starts again with gentler gains.'],
   step_test: ['Gain test', 'On the settled car a small steering step Δδ is applied and held. The lateral acceleration it produces gives the gain κ = Δa_y/Δδ, which sets the ramp rate δ̇ = (1 m/s³)/κ: slow enough to stay quasi-steady.'],
   step_return: ['Return (reference)', 'The reference procedure steers back to straight and waits for a_y to decay before ramping.'],
   wait_ramp: ['Wait', 'κ is known; the ramp starts on the next settled, calm sample.'],
   ramp: ['Ramp', 'The steering rises at δ̇, so a_y rises at about 1 m/s³. The run watches for the understeer peak (a_y stops rising) and for open-loop instability (the yaw rate departs from a_y·cosβ/v).'],
-  stopped: ['Stop', 'The ramp ends. At a clean understeer peak (the car steady there) its a_y peak is the limit, corrected for side slip. Otherwise the stability search below decides.'],
+  stopped: ['Stop', 'The run ends. At a clean understeer peak (the car steady there) the ramp\'s a_y peak is the limit, corrected for side slip; after an instability the stability search below decides; a run stopped before the ramp has no limit.'],
 };
 
 /** Why the ramp alone overshoots, and what the held-steering tests do (shown with them). */
@@ -73,20 +74,3 @@ export const HOLD_NOTE = 'Why the ramp alone is not enough: where the limit is o
   'The stability search therefore holds the steering fixed at chosen angles, each from a state saved during the ramp, and ' +
   'watches whether a_y·cosβ and β settle (steady) or run away (leaving). The limit is the largest a_y the car holds: near ' +
   'the fold the steady a_y rises as a_f − c·√(δ_f − δ), fitted through the steady holds just below the smallest angle the car left.';
-
-/** Why a run stopped, by stop reason (the names of `stopReasonNames()`, the Rust
- *  `StopReason` enum's; a wasm test checks the keys are exactly those). */
-export const STOP_REASONS = {
-  peak_found: 'a_y had not risen for 2 s: the understeer peak was found',
-  instability: 'the yaw error exceeded its threshold: open-loop instability (oversteer)',
-  steering_limit: 'the steering request passed its limit',
-  speed_lost: 'the car could not hold its speed: the target is beyond what the tires can do',
-  time_limit: 'the time limit was reached',
-  kappa_not_positive: 'the gain test gave κ ≤ 0, so no ramp rate could be set',
-  kappa_not_steady: 'the lateral response to the gain-test step never became steady: the car is not open-loop stable near straight running',
-  non_finite: 'the model diverged (values became non-finite)',
-  diverged: 'the model diverged (its accelerations passed 10 g)',
-  no_stable_sample: 'no stable sample preceded the instability',
-  cancelled: 'the run was cancelled',
-  no_steady_state: 'no held steering angle was steady: the car is not open-loop stable on this branch',
-};

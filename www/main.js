@@ -11,7 +11,7 @@
 import init, * as W from './pkg-st/gggv_web.js';
 import { Editor, FIELDS, setFields } from './editor.js';
 import { OcdEditor, setWords } from './ocd-editor.js';
-import { HOLD_NOTE, PHASES, STOP_REASONS, nearest, toData, wireDownloads } from './charts.js';
+import { HOLD_NOTE, PHASES, nearest, toData, wireDownloads } from './charts.js';
 
 const $ = (id) => document.getElementById(id);
 // The record layout and the names of the codes in it, from the wasm API (`recordLayout()`,
@@ -643,7 +643,13 @@ function describe(i) {
   return `v = ${rec(i, F.v_mps)} m/s, g̃ = ${rec(i, F.gz_mps2)} m/s²${mu}, a_x = ${rec(i, F.ax_mps2).toFixed(3)} m/s²${probe}: ${status}` +
     (Number.isFinite(ay) ? `, a_y,max = ${ay.toFixed(4)} m/s²` : '') +
     (Number.isFinite(k) ? `, κ = ${k.toFixed(2)} m/s²/rad` : '') +
-    `, ${rec(i, F.steps)} steps`;
+    `, ${rec(i, F.steps)} steps` +
+    (status === 'infeasible' || status === 'failed' ? `. Why: ${stopSentence(i)}.` : '');
+}
+
+/** Why run `i` stopped, in the core's sentence (the one `gggv run` prints), from its record. */
+function stopSentence(i) {
+  return W.stopSentence(rec(i, F.stop_reason), rec(i, F.stop_t_s), rec(i, F.stop_wheels));
 }
 
 function wireCharts() {
@@ -716,6 +722,7 @@ function wireCharts() {
   wireDownloads($('card-3d'), c3, named('surface'), svgOf(W.svgSurface, surfaceOptions));
   wireDownloads($('card-diff'), $('chart-diff'), named('diff'), svgOf(W.svgDiff, diffOptions));
   wireDownloads($('card-run'), $('chart-run'), () => fileName($('run-title').textContent), () => W.svgTimeSeries(app.single.flat, app.single.phase, 900, 900));
+  wireDownloads($('run-holds'), $('chart-holds'), () => fileName(`held-steering tests - ${$('run-title').textContent}`), () => W.svgHolds(app.single.holds, holdsOptions(app.single.result), 900, 520));
 }
 
 // ---------------------------------------------------------------- planner exports
@@ -761,6 +768,8 @@ function showSingle(m) {
   $('run-title').textContent = `One run: v = ${t.v_mps} m/s, g̃ = ${t.gz_mps2} m/s²${mu}, a_x = ${t.ax_mps2} m/s² → ${r.status}` +
     (r.ay_corr_mps2 != null ? `, a_y,max = ${r.ay_corr_mps2.toFixed(4)} m/s²` : '') +
     (r.kappa_mps2_per_rad != null ? `, κ = ${r.kappa_mps2_per_rad.toFixed(2)} m/s²/rad` : '');
+  // Why it stopped, in the core's words (`RunResult::stop_sentence`, what `gggv run` prints).
+  $('run-why').textContent = `Why it stopped: ${m.stopSentence}.`;
   try {
     W.drawTimeSeries($('chart-run'), m.flat, m.phase);
   } catch (e) {
@@ -777,29 +786,40 @@ function showSingle(m) {
     li.className = `phase-${key}`;
     const b = document.createElement('b');
     b.textContent = `${title}. `;
-    li.append(b, key === 'stopped' ? `${text} This run stopped because ${STOP_REASONS[r.stop_reason] ?? r.stop_reason}.` : text);
+    li.append(b, key === 'stopped' ? `${text} Why this run stopped: ${m.stopSentence}.` : text);
     list.append(li);
   });
-  showHolds(r);
+  showHolds(m);
   $('card-run').scrollIntoView({ behavior: 'smooth', block: 'nearest' });
 }
 
-/** The held-steering tests of the stability search, with why the ramp alone overshoots. */
-function showHolds(r) {
+/** The options of the hold chart of run result `r`: the limit it found, as a_y·cosβ. */
+const holdsOptions = (r) => JSON.stringify({ limit_ay_vf_mps2: r.ay_vf_mps2 ?? null });
+
+/** The held-steering tests of the stability search, with why the ramp alone overshoots: each
+ *  hold's a_y·cosβ over time (the chart), then the table. */
+function showHolds(m) {
+  const r = m.result;
   const box = $('hold-notes');
-  box.replaceChildren();
   const l = r.limit;
   if (!l || l.method !== 'stability_search') {
     box.hidden = true;
+    $('hold-table').replaceChildren();
     return;
   }
   box.hidden = false;
-  const p = document.createElement('p');
-  p.textContent = HOLD_NOTE;
-  const summary = document.createElement('p');
+  $('hold-why').textContent = HOLD_NOTE;
   const found = r.ay_corr_mps2 != null ? `${r.ay_corr_mps2.toFixed(4)} m/s² at δ = ${l.delta_rad.toFixed(6)} rad` : 'no steady state';
-  summary.textContent = `Here the ramp alone gave a_y,corr = ${l.ramp_ay_corr_mps2.toFixed(4)} m/s² at δ = ${l.ramp_delta_rad.toFixed(6)} rad; ` +
-    `the held-steering tests give ${found}` + (l.fold ? ' (the fitted fold).' : '.');
+  $('hold-summary').textContent = `Here the ramp alone gave a_y,corr = ${l.ramp_ay_corr_mps2.toFixed(4)} m/s² at δ = ${l.ramp_delta_rad.toFixed(6)} rad; ` +
+    `the held-steering tests give ${found}` + (l.fold ? ' (the fitted fold).' : '.') +
+    ' The chart draws each hold\'s a_y·cosβ from its start, numbered as in the table: the steady ones level off, the ones the car left climb away.';
+  try {
+    const drawn = JSON.parse(W.drawHolds($('chart-holds'), m.holds, holdsOptions(r)));
+    app.mappings.holds = drawn;
+    $('chart-holds').dataset.lines = JSON.stringify(drawn.lines);
+  } catch (e) {
+    message(`cannot draw the held-steering tests: ${e.message}`);
+  }
   const table = document.createElement('table');
   table.className = 'holds';
   const head = table.createTHead().insertRow();
@@ -816,7 +836,7 @@ function showHolds(r) {
       row.insertCell().textContent = String(v);
     }
   });
-  box.append(p, summary, table);
+  $('hold-table').replaceChildren(table);
 }
 
 // ---------------------------------------------------------------- start

@@ -6,7 +6,7 @@
 // Messages out: {type: 'ready', mode, threads}   {type: 'started', id, runs, grid}
 //               {type: 'records', id, records (run index first), total, rounds}
 //               {type: 'done', id, csv, json, computeMs}
-//               {type: 'cancelled', id, done}   {type: 'single', id, index, flat, phase, result}
+//               {type: 'cancelled', id, done}   {type: 'single', id, index, flat, phase, holds, result, stopSentence}
 //               {type: 'bench', id, usPerStep: {model: µs}}   {type: 'error', id, message}
 //               {type: 'export', id, format, files: [{path, bytes}]}
 
@@ -115,9 +115,11 @@ async function single({ id, index }) {
   const run = job.runSingle(index);
   const flat = run.flat();
   const phase = run.phase;
+  const holds = run.holds();
   const result = JSON.parse(run.result);
+  const stopSentence = run.stopSentence;
   run.free();
-  self.postMessage({ type: 'single', id, index, flat, phase, result }, [flat.buffer, phase.buffer]);
+  self.postMessage({ type: 'single', id, index, flat, phase, holds, result, stopSentence }, [flat.buffer, phase.buffer, holds.buffer]);
 }
 
 // µs per simulated step of one full QSS run (v = 40, g̃ = 9.81, a_x = 0) of each setup, best of
