@@ -385,7 +385,9 @@ test('clicking a point runs it alone and shows its phases', async () => {
     const notes = await page.textContent('#phase-notes');
     assert.match(notes, /Settle/);
     assert.match(notes, /Gain test/);
-    assert.match(notes, /understeer peak was found/);
+    // Why it stopped, in the core's words (`stop_sentence`).
+    assert.match(notes, /Why this run stopped: the ramp found the understeer peak: /);
+    assert.match(await page.textContent('#run-why'), /^Why it stopped: the ramp found the understeer peak: .*\.$/);
     await page.locator('#card-run').screenshot({ path: path.join(shots, 'single-run.png') });
     assert.deepEqual(b.errors, []);
   } finally {
@@ -428,7 +430,87 @@ test('an oversteer point shows its held-steering tests and why the ramp alone ov
     assert.ok(rows.includes('hold-steady') && rows.some((c) => c !== 'hold-steady'), rows.join(' '));
     const title = await page.textContent('#run-title');
     assert.match(title, new RegExp(`oversteer, a_y,max = ${ay.toFixed(4).replace('.', '\\.')}`));
+    // The hold chart: one line per hold, in the table's order, with its verdict and its held
+    // δ, each the series `gggv run` writes to holds.csv (as many samples per hold).
+    assert.equal(await page.isVisible('#chart-holds'), true);
+    const lines = JSON.parse(await page.getAttribute('#chart-holds', 'data-lines'));
+    const cells = await page.$$eval('#hold-notes tbody tr', (rs) => rs.map((r) => [...r.cells].map((c) => c.textContent)));
+    assert.equal(lines.length, cells.length);
+    lines.forEach((l, k) => {
+      assert.equal(l.delta_rad.toFixed(7), cells[k][1], `hold ${k + 1}`);
+      assert.equal(l.verdict, cells[k][2], `hold ${k + 1}`);
+      assert.equal(l.label, `${k + 1}: δ = ${l.delta_rad.toFixed(6)} rad`);
+    });
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'gggv-run-'));
+    execFileSync(gggv, ['run', '--model', 'ocd-mf52', '--v', '30', '--gz', '9.81', '--ax', '-9', '--out', dir], { stdio: 'ignore' });
+    const perHold = new Map();
+    for (const row of fs.readFileSync(path.join(dir, 'holds.csv'), 'utf8').trim().split('\n').slice(1)) {
+      const h = row.slice(0, row.indexOf(','));
+      perHold.set(h, (perHold.get(h) ?? 0) + 1);
+    }
+    assert.deepEqual(lines.map((l) => l.samples), [...perHold.values()]);
+    // Drawn in the verdicts' colours: the canvas has ink of each verdict present.
+    const inks = await page.evaluate(() => {
+      const c = document.getElementById('chart-holds');
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      const near = (i, [r, g, b]) => Math.abs(d[i] - r) + Math.abs(d[i + 1] - g) + Math.abs(d[i + 2] - b) < 30;
+      const n = { steady: 0, leaving: 0 };
+      for (let i = 0; i < d.length; i += 4) {
+        if (near(i, [0, 158, 115])) n.steady++;
+        if (near(i, [213, 94, 0])) n.leaving++;
+      }
+      return n;
+    });
+    assert.ok(inks.steady > 500 && inks.leaving > 500, JSON.stringify(inks));
+    // Its SVG: a solid line per steady and per leaving hold, and one in the legend of each.
+    const [svg] = await Promise.all([page.waitForEvent('download'), page.click('#run-holds .svg')]);
+    const svgText = fs.readFileSync(await svg.path(), 'utf8');
+    assert.match(svg.suggestedFilename(), /^held-steering tests - One run- v = 30 m-s/);
+    for (const [verdict, rgb] of [['steady', '#009E73'], ['leaving', '#D55E00']]) {
+      const solid = svgText.split(`<polyline fill="none" opacity="1" stroke="${rgb}" stroke-width="2"`).length - 1;
+      assert.equal(solid, lines.filter((l) => l.verdict === verdict).length + 1, verdict);
+    }
+    for (const l of lines) assert.ok(svgText.includes(`\n${l.label}\n`), l.label);
+    assert.match(await page.textContent('#phase-notes'), /Why this run stopped: open-loop instability: /);
     await page.locator('#card-run').screenshot({ path: path.join(shots, 'single-run-holds.png') });
+    assert.deepEqual(b.errors, []);
+  } finally {
+    await b.close();
+  }
+});
+
+test('an infeasible point says why it stopped in the core\'s words, on hover and in the inspector', async () => {
+  // MF52 at v = 30, a_x = −25 brakes beyond its limit: its wheels lock. The sentence is the
+  // one `gggv run` prints after "why:".
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'gggv-run-'));
+  const out = execFileSync(gggv, ['run', '--model', 'ocd-mf52', '--v', '30', '--gz', '9.81', '--ax', '-25', '--out', dir], { encoding: 'utf8' });
+  assert.match(out, /infeasible \(brake_limit\)/);
+  const why = /^\s*why: (.*)$/m.exec(out)?.[1];
+  assert.match(why ?? '', /^beyond the braking limit: .* lock at \d+\.\d s$/, out);
+  const b = await browser();
+  try {
+    const page = await open(b.ctx, `${isolated}/index.html`);
+    await page.selectOption('#model', 'ocd-mf52');
+    await fillGrid(page, { v: [30, 30, 1], gz: [9.81, 9.81, 1], ax: [-25, -25, 1] });
+    assert.equal(await runToEnd(page), 'done');
+    // The infeasible point sits at a_y = 0, a_x = −25 on the g-g slice.
+    const box = await page.locator('#chart-gg').boundingBox();
+    const m = await page.evaluate(() => JSON.parse(JSON.stringify(window.__gggvMappings?.gg ?? null)));
+    const fx = (0 - m.x[0]) / (m.x[1] - m.x[0]);
+    const fy = (m.y[1] - -25) / (m.y[1] - m.y[0]);
+    const scale = box.width / 760;
+    const at = [box.x + (m.left + fx * (m.right - m.left)) * scale, box.y + (m.top + fy * (m.bottom - m.top)) * scale];
+    await page.mouse.move(...at);
+    const hover = await page.textContent('#gg-info');
+    assert.match(hover, /a_x = -25\.000 m\/s²: infeasible/);
+    assert.ok(hover.endsWith(`. Why: ${why}.`), hover);
+    await page.mouse.click(...at);
+    await page.waitForFunction(() => document.querySelector('#run-title').textContent.startsWith('One run'));
+    assert.match(await page.textContent('#run-title'), /a_x = -25 m\/s² → infeasible$/);
+    assert.equal(await page.textContent('#run-why'), `Why it stopped: ${why}.`);
+    assert.ok((await page.textContent('#phase-notes')).includes(`Why this run stopped: ${why}.`));
+    assert.equal(await page.isHidden('#hold-notes'), true, 'no stability search, no holds');
+    await page.locator('#card-run').screenshot({ path: path.join(shots, 'single-run-infeasible.png') });
     assert.deepEqual(b.errors, []);
   } finally {
     await b.close();
