@@ -31,8 +31,8 @@ pub enum Verdict {
     /// a_y cosβ, β and the yaw rate stopped moving: the car holds this δ.
     Steady,
     /// The car left the state it started in: it spun, drifted away or jumped to another
-    /// state (β or a_y moved far, the yaw error passed its limit, the changes grew
-    /// geometrically, the speed was lost or the simulation diverged).
+    /// state (β or a_y moved far, the yaw error passed its limit, it ran away fast, the
+    /// speed was lost or the simulation diverged), or it keeps oscillating about it.
     Leaving,
     /// Neither within `hold.max_s`; counted as not steady.
     Undecided,
@@ -62,10 +62,6 @@ pub struct HoldTest {
     /// a_y before it leaves, so this estimates the fold value from above the fold.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bottleneck_ay_vf_mps2: Option<f64>,
-    /// The hold confirms the search's largest steady δ from the ramp: it starts from the
-    /// ramp state just below δ and steers on at the ramp's rate (`search.rs`).
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    pub from_ramp: bool,
 }
 
 /// Blocks in a row at which the fitted dominant mode grows before a hold counts as leaving.
@@ -75,6 +71,8 @@ pub(super) const GROWTH_BLOCKS: u32 = 3;
 pub(super) const GROWTH_RATIO: f64 = 1.3;
 /// The change that counts as a run-away, in steady tolerances.
 pub(super) const GROWTH_TOLS: f64 = 10.0;
+/// Blocks in a row of steady means over an oscillation before a hold counts as leaving.
+pub(super) const OSCILLATING_BLOCKS: u32 = 16;
 /// Largest relative residual of the mode fit for its verdict to count.
 pub(super) const GROWTH_RESIDUAL: f64 = 0.3;
 
@@ -92,6 +90,8 @@ pub(super) struct Hold<'a> {
     t_yaw: Trend,
     /// Blocks in a row whose change of a_y cosβ or β grew by [`GROWTH_RATIO`].
     growth: u32,
+    /// Blocks in a row whose means were steady while a_y cosβ oscillated within them.
+    oscillating: u32,
     /// (a_y cosβ, β) at the start.
     origin: Option<(f64, f64)>,
     a_peak: f64,
@@ -122,6 +122,7 @@ impl<'a> Hold<'a> {
             t_beta: Trend::new(block),
             t_yaw: Trend::new(block),
             growth: 0,
+            oscillating: 0,
             origin: None,
             a_peak: f64::MIN,
             slowest: None,
@@ -159,7 +160,6 @@ impl<'a> Hold<'a> {
             beta_rad: libm::atan(last.q),
             held_s: (plant.steps - i0) as f64 * cx.s.dt_s,
             steps: plant.model_steps - m0,
-            from_ramp: false,
         };
         Ok((test, last.q))
     }
@@ -233,6 +233,14 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                     && Self::decays(&self.t_ay, h.ay_tol_mps2)
                 {
                     return done(Verdict::Steady);
+                }
+                // Steady means over an oscillation that does not die out: the car does not
+                // settle at this δ (it keeps oscillating about its state).
+                let wobbling =
+                    self.t_ay.steady(h.ay_tol_mps2) && self.t_ay.spread() >= 2.0 * h.ay_tol_mps2;
+                self.oscillating = if wobbling { self.oscillating + 1 } else { 0 };
+                if self.oscillating >= OSCILLATING_BLOCKS {
+                    return done(Verdict::Leaving);
                 }
                 let growing = Self::grows(&self.t_ay, h.ay_tol_mps2)
                     || Self::grows(&self.t_beta, h.beta_tol_rad);

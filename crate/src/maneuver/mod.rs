@@ -154,7 +154,8 @@ pub enum StopReason {
     NoStableSample,
     /// The caller cancelled the run.
     Cancelled,
-    /// The stability search found no steering angle the car holds steadily.
+    /// The car settled in straight running, but the stability search found no steering angle
+    /// it holds steadily (status `infeasible`: it cannot turn steadily here).
     NoSteadyState,
     /// Beyond the braking limit: braked wheels lock (slip below −0.5 for 0.2 s), or with the
     /// brake torque held fixed the car keeps oscillating instead of settling.

@@ -2,7 +2,6 @@
 
 use super::drive::Ctx;
 use super::fold::FoldFit;
-use super::hold::Verdict;
 use super::phases::{End, LimitSample};
 use super::plant::{Consts, Work};
 use super::ramp::{Ramp, RampEnd};
@@ -153,12 +152,9 @@ fn after_ramp<M: VehicleModel>(
     detail.holds = found.holds;
     let (status, reason, limit) = match (found.cancelled, found.best) {
         (true, _) => (Status::Failed, StopReason::Cancelled, None),
-        // No held δ was steady: where the car left every one, it holds straight running but
-        // no turn (a property of the car); undecided holds leave it to our driver.
-        (false, None) if detail.holds.iter().all(|h| h.verdict == Verdict::Leaving) => {
-            (Status::Infeasible, StopReason::NoSteadyState, None)
-        }
-        (false, None) => (Status::Failed, StopReason::NoSteadyState, None),
+        // No held δ was steady: the car holds straight running (it settled) but no turn,
+        // not even at the smallest angles of the ramp.
+        (false, None) => (Status::Infeasible, StopReason::NoSteadyState, None),
         (false, Some((best, q))) => {
             let l = match fold {
                 Some(f) => {

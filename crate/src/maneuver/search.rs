@@ -89,28 +89,16 @@ struct Branch {
     steady: Vec<(f64, f64)>,
     steady_beta: Vec<(f64, f64, f64)>,
     tests: Vec<(HoldTest, f64)>,
-    /// The δ of the steady holds that started from a ramp state (reached as the ramp did).
-    from_ramp: Vec<f64>,
 }
 
 impl Branch {
-    fn add(&mut self, test: HoldTest, q: f64, from_snapshot: bool) {
-        if from_snapshot {
-            self.from_ramp.push(test.delta_rad);
-        }
+    fn add(&mut self, test: HoldTest, q: f64) {
         let (d, a) = (test.delta_rad, test.ay_vf_mps2);
         self.steady.push((d, a));
         self.steady.sort_by(by_delta);
         self.steady_beta.push((d, a, test.beta_rad));
         self.steady_beta.sort_by(by_delta3);
         self.tests.push((test, q));
-    }
-
-    /// Drops the steady hold at δ = `delta` (not confirmed from the ramp).
-    fn remove(&mut self, delta: f64) {
-        self.steady.retain(|p| p.0 != delta);
-        self.steady_beta.retain(|p| p.0 != delta);
-        self.tests.retain(|t| t.0.delta_rad != delta);
     }
 
     /// The steady hold of the largest a_y,corr (the first of equals), with its tan β.
@@ -125,67 +113,8 @@ impl Branch {
     }
 }
 
-/// Most steady holds the confirmation tries, from the top down.
-const CONFIRM_TRIES: usize = 3;
-
-/// The confirmation of the bracket's top from the ramp: what the search reached by steps
-/// from steady state to steady state must also be reached by steering there at the ramp's
-/// rate from straight running, as a planner steers (and as `gggv verify` checks). Near a
-/// fold the basin of a steady state is small, and a car steered there at the ramp's rate
-/// can overshoot it and spin where the search's small steps did not.
-struct Confirm<'a, 'b, M> {
-    snaps: &'a [Snapshot<M>],
-    consts: Consts,
-    cx: &'a Ctx<'b>,
-    work: &'a mut Work,
-    holds_record: Option<&'a mut Vec<TimeSeries>>,
-}
-
-impl<M: VehicleModel> Confirm<'_, '_, M> {
-    /// Confirms the largest steady δ by a hold from the ramp state just below it, the
-    /// steering going on at the ramp's rate; one that is not confirmed leaves the branch
-    /// (and, leaving, lowers the smallest δ the car left), and the next one down is tried.
-    fn top(&mut self, found: &mut Found, branch: &mut Branch, left: &mut f64) {
-        for _ in 0..CONFIRM_TRIES {
-            let Some(&(delta, _)) = branch.steady.last() else {
-                return;
-            };
-            if branch.from_ramp.contains(&delta) {
-                return;
-            }
-            let snap = self
-                .snaps
-                .iter()
-                .rev()
-                .find(|sn| sn.delta <= delta)
-                .unwrap_or(&self.snaps[0]);
-            let move_s = ((delta - snap.delta) / self.cx.ramp_rate).max(0.0);
-            let plant = Plant::resume(&snap.saved, self.consts);
-            let mut series = self.holds_record.as_ref().map(|_| TimeSeries::default());
-            let Some((mut test, end, _)) =
-                hold(&plant, snap.delta, delta, move_s, self.cx, series.as_mut())
-            else {
-                found.cancelled = true;
-                return;
-            };
-            test.from_ramp = true;
-            self.work.model_steps += test.steps;
-            self.work.periods += end.steps - plant.steps;
-            if let (Some(all), Some(series)) = (self.holds_record.as_deref_mut(), series) {
-                all.push(series);
-            }
-            found.holds.push(test);
-            match test.verdict {
-                Verdict::Steady => return,
-                Verdict::Leaving => {
-                    *left = left.min(delta);
-                    branch.remove(delta);
-                }
-                Verdict::Undecided => branch.remove(delta),
-            }
-        }
-    }
-}
+/// Holds after which a search that found no steady one gives up.
+const NONE_STEADY_HOLDS: usize = 5;
 
 /// The steady holds' end states, for the next hold to start from.
 struct Start<M> {
@@ -237,7 +166,9 @@ pub(super) fn search<M: VehicleModel>(
     let mut next = Some(first);
 
     while let Some(delta) = next.take() {
-        if found.holds.len() >= h.max_holds {
+        // Enough holds, or none of the first few was steady: the car holds no turn here.
+        let none_steady = branch.tests.is_empty() && found.holds.len() >= NONE_STEADY_HOLDS;
+        if found.holds.len() >= h.max_holds || none_steady {
             break;
         }
         // Start from the end of the steady hold nearest below δ, steering on at the ramp's
@@ -248,7 +179,6 @@ pub(super) fn search<M: VehicleModel>(
             .filter(|st| st.delta <= delta)
             .max_by(|a, b| a.delta.total_cmp(&b.delta));
         let resumed;
-        let from_snapshot = from_hold.is_none();
         let (plant, d_start, move_s) = match from_hold {
             Some(st) => {
                 let slow = if cx.ramp_rate > 0.0 {
@@ -280,7 +210,7 @@ pub(super) fn search<M: VehicleModel>(
         }
         found.holds.push(test);
         if test.verdict == Verdict::Steady {
-            branch.add(test, q, from_snapshot);
+            branch.add(test, q);
             found.best = branch.best();
             starts.push(Start { delta, plant: end });
         } else {
@@ -364,21 +294,6 @@ pub(super) fn search<M: VehicleModel>(
         if credible.is_some() {
             last_fit = credible;
         }
-    }
-    if !found.cancelled && cx.ramp_rate > 0.0 {
-        let mut confirm = Confirm {
-            snaps,
-            consts,
-            cx,
-            work,
-            holds_record,
-        };
-        confirm.top(&mut found, &mut branch, &mut left);
-        found.best = branch.best();
-        found.bracket = (
-            branch.steady.last().map(|p| p.0),
-            left.is_finite().then_some(left),
-        );
     }
     if hi_held && !found.cancelled {
         // The fold fit, never above the bottleneck of the car that left (when it is within

@@ -333,7 +333,7 @@ pub struct HoldSettings {
 }
 
 fn verified_share() -> f64 {
-    0.008
+    0.005
 }
 
 fn fit_rel_tol() -> f64 {
@@ -349,10 +349,10 @@ impl Default for HoldSettings {
             beta_tol_rad: 2e-4,
             leave_beta_rad: 0.05,
             leave_ay_share: 0.25,
-            max_s: 15.0,
+            max_s: 30.0,
             ay_rel_tol: 0.01,
             delta_rel_tol: 5e-4,
-            max_holds: 12,
+            max_holds: 16,
             fold_max_share: 0.04,
             fit_rel_tol: fit_rel_tol(),
             verified_share: verified_share(),

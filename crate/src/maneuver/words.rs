@@ -119,7 +119,8 @@ pub fn stop_sentence(reason: StopReason, stop: Option<&StopDetail>) -> String {
         StopReason::NoStableSample => "the ramp was unstable from its first sample".to_string(),
         StopReason::Cancelled => "cancelled".to_string(),
         StopReason::NoSteadyState => {
-            "the stability search found no steering angle the car holds steadily".to_string()
+            "the car holds straight running but no turn: no held steering angle was steady"
+                .to_string()
         }
     }
 }
