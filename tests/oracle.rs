@@ -571,6 +571,17 @@ fn compare(p: Params, axs: &[f64], kind: LimitKind, status: Status) -> f64 {
             r.beta_rad.unwrap_or(f64::NAN),
             100.0 * err,
         );
+        if std::env::var_os("GGGV_TEST_HOLDS").is_some() {
+            if let Some(l) = &r.limit {
+                eprintln!("   bracket {:?} fold {:?}", l.bracket_rad, l.fold);
+                for h in &l.holds {
+                    eprintln!(
+                        "   δ {:.7} {:?} {:.5} held {:.1}",
+                        h.delta_rad, h.verdict, h.ay_vf_mps2, h.held_s
+                    );
+                }
+            }
+        }
         worst = worst.max(err.abs());
         if r.status != status || err.is_nan() || err.abs() >= REL_TOL {
             failures.push((ax, r.status, err));

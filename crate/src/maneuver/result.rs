@@ -148,7 +148,7 @@ fn after_ramp<M: VehicleModel>(
     let mut detail = ramp_detail(e.limit.as_ref());
     detail.method = LimitMethod::StabilitySearch;
     detail.bracket_rad = Some([found.bracket.0, found.bracket.1]);
-    let fold = accepted_fold(&found, s.hold.verified_share);
+    let fold = accepted_fold(&found, s.hold.fold_max_share);
     detail.holds = found.holds;
     let (status, reason, limit) = match (found.cancelled, found.best) {
         (true, _) => (Status::Failed, StopReason::Cancelled, None),
@@ -190,12 +190,12 @@ fn after_ramp<M: VehicleModel>(
 }
 
 /// The fold itself, where a fit through the steady holds below the bracket's top places it
-/// at most `share` of its value above the best steady hold (a state the car was seen to hold
-/// lies that close below it); otherwise none, and the best steady hold is the limit.
+/// at most `share` above the best steady hold; otherwise none, and the best steady hold is
+/// the limit.
 fn accepted_fold(found: &Found, share: f64) -> Option<FoldFit> {
     let (best, _) = found.best.as_ref()?;
     let a = best.ay_vf_mps2;
     found
         .fold_fit
-        .filter(|f| f.ay_vf >= a && a >= (1.0 - share) * f.ay_vf)
+        .filter(|f| f.ay_vf >= a && f.ay_vf <= a * (1.0 + share))
 }

@@ -324,10 +324,10 @@ pub struct HoldSettings {
     /// (its bottleneck); a fit more than this share above that bottleneck is not taken.
     #[serde(default = "fit_rel_tol")]
     pub fit_rel_tol: f64,
-    /// The fold fitted to the steady holds is the limit only where the best steady hold
-    /// lies at most this share of it below (so a held-steering check of the bracket confirms
-    /// the value); the search places holds towards the fold until then, and where it cannot,
-    /// the best steady hold is the limit.
+    /// The search goes on placing holds towards the fitted fold until the best steady hold
+    /// lies at most this share of the fold below it (so that a held-steering check of the
+    /// bracket, `gggv verify`, finds a steady state within 1 % of the reported fold), or until
+    /// its other stop rules end it.
     #[serde(default = "verified_share")]
     pub verified_share: f64,
 }

@@ -255,28 +255,54 @@ impl GridValues {
     }
 }
 
+/// The largest speed a grid may ask for [m/s]: no race car's QSS point lies beyond.
+pub const V_MAX_MPS: f64 = 150.0;
+/// The largest g̃ [m/s²] (10 g, where a simulation with accelerations of 10 g counts as
+/// diverged).
+pub const GZ_MAX_MPS2: f64 = 98.1;
+/// The largest |a_x| [m/s²] (10 g, likewise).
+pub const AX_MAX_MPS2: f64 = 98.1;
+/// The largest friction scale μ.
+pub const MU_MAX: f64 = 5.0;
+
 impl Grid {
-    /// Checks the ranges, the refinement tolerance and the total size.
+    /// Checks the ranges (within what any car reaches: [`V_MAX_MPS`], [`GZ_MAX_MPS2`],
+    /// [`AX_MAX_MPS2`], [`MU_MAX`]), the refinement tolerance and the total size.
     pub fn validate(&self) -> Result<()> {
         self.gz.validate("grid.gz")?;
         self.mu.validate("grid.mu")?;
         self.v.validate("grid.v")?;
         self.ax.validate("grid.ax")?;
-        if self.v.min <= 1.0 {
-            return Err(Error::invalid("grid.v", self.v, "speeds must be > 1 m/s"));
+        if self.v.min <= 1.0 || self.v.max > V_MAX_MPS {
+            return Err(Error::invalid(
+                "grid.v",
+                self.v,
+                format!("speeds must be > 1 m/s and at most {V_MAX_MPS} m/s"),
+            ));
         }
-        if self.gz.min <= 0.0 {
+        if self.gz.min <= 0.0 || self.gz.max > GZ_MAX_MPS2 {
             return Err(Error::invalid(
                 "grid.gz",
                 self.gz,
-                "g̃ must be > 0 m/s² (9.81 is a flat road)",
+                format!(
+                    "g̃ must be > 0 m/s² (9.81 is a flat road) and at most {GZ_MAX_MPS2} m/s² (10 g)"
+                ),
             ));
         }
-        if self.mu.min <= 0.0 {
+        if self.ax.min < -AX_MAX_MPS2 || self.ax.max > AX_MAX_MPS2 {
+            return Err(Error::invalid(
+                "grid.ax",
+                self.ax,
+                format!("a_x must be within ±{AX_MAX_MPS2} m/s² (10 g)"),
+            ));
+        }
+        if self.mu.min <= 0.0 || self.mu.max > MU_MAX {
             return Err(Error::invalid(
                 "grid.mu",
                 self.mu,
-                "friction scales μ must be > 0 (1 = the model as parametrised)",
+                format!(
+                    "friction scales μ must be > 0 (1 = the model as parametrised) and at most {MU_MAX}"
+                ),
             ));
         }
         let tol = self.ax_adaptive_tol_mps2;

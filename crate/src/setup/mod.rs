@@ -7,7 +7,7 @@
 
 mod diff;
 pub mod fields;
-mod grid;
+pub mod grid;
 mod load;
 mod options;
 

@@ -325,17 +325,33 @@ pub fn run_single(setup: &Setup, target: &Target) -> Result<(RunResult, TimeSeri
             return Err(Error::invalid(name, value, "must be a finite number"));
         }
     }
-    if target.v_mps <= 1.0 {
-        return Err(Error::invalid("v", target.v_mps, "speeds must be > 1 m/s"));
+    use crate::setup::grid::{AX_MAX_MPS2, GZ_MAX_MPS2, MU_MAX, V_MAX_MPS};
+    if target.v_mps <= 1.0 || target.v_mps > V_MAX_MPS {
+        return Err(Error::invalid(
+            "v",
+            target.v_mps,
+            format!("speeds must be > 1 m/s and at most {V_MAX_MPS} m/s"),
+        ));
     }
-    if target.gz_mps2 <= 0.0 {
-        return Err(Error::invalid("gz", target.gz_mps2, "g̃ must be > 0 m/s²"));
+    if target.gz_mps2 <= 0.0 || target.gz_mps2 > GZ_MAX_MPS2 {
+        return Err(Error::invalid(
+            "gz",
+            target.gz_mps2,
+            format!("g̃ must be > 0 m/s² and at most {GZ_MAX_MPS2} m/s² (10 g)"),
+        ));
     }
-    if !(target.mu.is_finite() && target.mu > 0.0) {
+    if target.ax_mps2.abs() > AX_MAX_MPS2 {
+        return Err(Error::invalid(
+            "ax",
+            target.ax_mps2,
+            format!("a_x must be within ±{AX_MAX_MPS2} m/s² (10 g)"),
+        ));
+    }
+    if !(target.mu.is_finite() && target.mu > 0.0 && target.mu <= MU_MAX) {
         return Err(Error::invalid(
             "mu",
             target.mu,
-            "the friction scale μ must be a finite number > 0",
+            format!("the friction scale μ must be a finite number > 0 and at most {MU_MAX}"),
         ));
     }
     let model = PreparedModel::new(setup)?;
