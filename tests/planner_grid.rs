@@ -1,7 +1,8 @@
 //! The planner grid's corners (planner-grid issue, "What it must show").
 //!
 //! - (v 10, g̃ 34.3, a_x 0) and (v 90, g̃ 34.3, a_x −10): feasible, and within 1 % of the
-//!   largest steady a_y cosβ of a held-steering scan at 0.5 ms (the `gggv verify` hold:
+//!   largest steady a_y cosβ of a held-steering scan at 0.5 ms (at v = 10 the car holds every
+//!   δ up to its steering actuator's 0.3 rad, so that is the scan's top; the `gggv verify` hold:
 //!   settled straight running, δ raised, held 60 s, steady when over the last 15 s a_y cosβ
 //!   moves less than 0.005 m/s², β less than 5e-4 rad and ψ̇ = a_y / (v cosβ) within
 //!   0.01 rad/s), bisected to 2e-4 of δ;
@@ -42,14 +43,23 @@ fn held_scan(t: &Target, delta: f64, rate: Option<f64>) -> f64 {
     let model = OcdModel::builtin("ocd-mf52").unwrap();
     let spec = HeldSpec::default();
     let held = |d: f64| {
-        held_steering(
+        let start = std::time::Instant::now();
+        let h = held_steering(
             &model,
             t,
             &setup.maneuver,
             &setup.drive,
             &spec.at_rate(d, rate),
             d,
-        )
+        );
+        eprintln!(
+            "  held δ = {d:.7}: steady {} a_y cosβ {:.5} ({} steps, {:.1} s)",
+            h.steady,
+            h.ay_vf_mps2,
+            h.steps,
+            start.elapsed().as_secs_f64()
+        );
+        h
     };
     let (mut lo, mut hi) = (delta, delta);
     let mut best = loop {
@@ -66,6 +76,11 @@ fn held_scan(t: &Target, delta: f64, rate: Option<f64>) -> f64 {
             let h = held(hi);
             if !h.steady || h.ay_vf_mps2 < 0.9 * best {
                 break;
+            }
+            // The steering actuator is at its angle limit (0.3 rad for the built-in sets):
+            // a larger request holds the same state.
+            if h.ay_vf_mps2 <= best * (1.0 + 1e-9) {
+                return best;
             }
             lo = hi;
             best = h.ay_vf_mps2;
