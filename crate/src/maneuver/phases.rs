@@ -289,6 +289,12 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
                         let detail = StopDetail::at(start, s.dt_s, None);
                         return Self::plain(Status::Infeasible, reason, Some(detail));
                     }
+                    if early <= CHECK_AX_MPS2 && late <= CHECK_AX_MPS2 {
+                        // No oscillation at all: the car drifts off its speed (a force limit
+                        // the speed-loss check ends) or converges slowly; settle on.
+                        self.stage = Stage::Settle { since: o.i };
+                        return Control::Steer(0.0);
+                    }
                     if self.retried {
                         let detail = StopDetail::at(start, s.dt_s, None);
                         return Self::plain(
