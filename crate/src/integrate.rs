@@ -45,7 +45,14 @@ impl<T: Copy + Add<Output = T> + Mul<f64, Output = T>> OdeState for T {}
 /// may keep per-evaluation memory (the double-track model's lagged wheel speeds) and record
 /// the outputs of the last (6th) stage, which is what upstream reports.
 #[inline]
-pub fn dormand_prince_step<S: OdeState>(x: &mut S, h: f64, mut f: impl FnMut(&S) -> S) {
+pub fn dormand_prince_step<S: OdeState>(x: &mut S, h: f64, f: impl FnMut(&S) -> S) {
+    stages(x, h, f);
+}
+
+/// The six stages of the step: advances `x` and returns (k₁, k₃, k₄, k₅, k₆), the slopes
+/// the weights use.
+#[inline(always)]
+fn stages<S: OdeState>(x: &mut S, h: f64, mut f: impl FnMut(&S) -> S) -> [S; 5] {
     use tableau::*;
     let x0 = *x;
     let k1 = f(&x0);
@@ -55,6 +62,7 @@ pub fn dormand_prince_step<S: OdeState>(x: &mut S, h: f64, mut f: impl FnMut(&S)
     let k5 = f(&(x0 + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h));
     let k6 = f(&(x0 + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h));
     *x = x0 + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
+    [k1, k3, k4, k5, k6]
 }
 
 /// Error weights e = b − b̂ of the embedded fourth-order solution (b̂₇ = 1/40 on k₇ = f(x₁)).
@@ -75,18 +83,10 @@ pub mod embedded {
 pub fn dormand_prince_step_with_error<S: OdeState>(
     x: &mut S,
     h: f64,
-    mut f: impl FnMut(&S) -> S,
+    f: impl FnMut(&S) -> S,
 ) -> S {
     use embedded::*;
-    use tableau::*;
-    let x0 = *x;
-    let k1 = f(&x0);
-    let k2 = f(&(x0 + (k1 * A21) * h));
-    let k3 = f(&(x0 + (k1 * A31 + k2 * A32) * h));
-    let k4 = f(&(x0 + (k1 * A41 + k2 * A42 + k3 * A43) * h));
-    let k5 = f(&(x0 + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h));
-    let k6 = f(&(x0 + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h));
-    *x = x0 + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
+    let [k1, k3, k4, k5, k6] = stages(x, h, f);
     (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6) * h
 }
 

@@ -172,6 +172,22 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
     }
 }
 
+impl<T: TireModel, A: AeroModel> Ocd<T, A> {
+    /// What a step reads and writes: the evaluation's parts, the state, the wheel-speed lag
+    /// and the report.
+    fn parts(&mut self) -> (Parts<'_, T, A>, &mut State, &mut [f64; 4], &mut Report) {
+        let parts = Parts {
+            dynamics: &self.dynamics,
+            drivetrain: &self.drivetrain,
+            steering: &self.steering,
+            request: self.steering_request_rad,
+            torque: &self.wheel_torque_nm,
+            external: &self.external,
+        };
+        (parts, &mut self.x, &mut self.omega_lag, &mut self.report)
+    }
+}
+
 /// The parts of the model one right-hand-side evaluation reads (spec §1.4).
 struct Parts<'a, T: TireModel, A: AeroModel> {
     dynamics: &'a DoubleTrack<T, A>,
@@ -285,26 +301,7 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
 
     /// One Dormand–Prince step of size `h` (spec §1.4, §1.5).
     fn step(&mut self, h: f64) {
-        let Self {
-            dynamics,
-            drivetrain,
-            steering,
-            x,
-            omega_lag,
-            steering_request_rad,
-            wheel_torque_nm,
-            external,
-            report,
-            ..
-        } = self;
-        let parts = Parts {
-            dynamics,
-            drivetrain,
-            steering,
-            request: *steering_request_rad,
-            torque: wheel_torque_nm,
-            external,
-        };
+        let (parts, x, omega_lag, report) = self.parts();
         dormand_prince_step(x, h, |s| parts.stage(s, omega_lag, report));
     }
 
@@ -312,28 +309,9 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
     /// wheel-speed lag and a scratch report, so the model is left exactly as
     /// [`VehicleModel::step`] leaves it. The error is the largest of |eᵢ| / sᵢ over the
     /// states that feed back (positions and yaw angle do not), sᵢ the state's scale
-    /// ([`state::ERROR_SCALE`]).
+    /// ([`super::state::ERROR_SCALE`]).
     fn step_with_error(&mut self, h: f64) -> f64 {
-        let Self {
-            dynamics,
-            drivetrain,
-            steering,
-            x,
-            omega_lag,
-            steering_request_rad,
-            wheel_torque_nm,
-            external,
-            report,
-            ..
-        } = self;
-        let parts = Parts {
-            dynamics,
-            drivetrain,
-            steering,
-            request: *steering_request_rad,
-            torque: wheel_torque_nm,
-            external,
-        };
+        let (parts, x, omega_lag, report) = self.parts();
         let partial = dormand_prince_step_with_error(x, h, |s| parts.stage(s, omega_lag, report));
         let (mut lag, mut scratch) = (*omega_lag, *report);
         let k7 = parts.stage(x, &mut lag, &mut scratch);
