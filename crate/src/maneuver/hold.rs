@@ -62,6 +62,11 @@ pub struct HoldTest {
     /// a_y before it leaves, so this estimates the fold value from above the fold.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bottleneck_ay_vf_mps2: Option<f64>,
+    /// A steady verdict taken before the motion stopped: the hold's slow mode decayed as one
+    /// exponential whose endpoint the last blocks agreed on, and the a_y and β above are that
+    /// endpoint, not the last sample.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub extrapolated: bool,
 }
 
 /// Blocks in a row at which the fitted dominant mode grows before a hold counts as leaving.
@@ -75,6 +80,59 @@ pub(super) const GROWTH_TOLS: f64 = 10.0;
 pub(super) const OSCILLATING_BLOCKS: u32 = 16;
 /// Largest relative residual of the mode fit for its verdict to count.
 pub(super) const GROWTH_RESIDUAL: f64 = 0.3;
+/// Blocks in a row whose extrapolated endpoints must agree for an extrapolated verdict.
+pub(super) const ENDPOINT_BLOCKS: usize = 4;
+/// Largest spread of those endpoints, as a share of the signal's own change over the same
+/// blocks: an exponential approach has one endpoint; a slowing that is not exponential (the
+/// bottleneck above a fold, x ≈ −1/t) moves its extrapolated endpoint by about half the
+/// signal's change.
+pub(super) const ENDPOINT_STILLNESS: f64 = 0.25;
+/// Blocks after the move before a stalled motion counts ([`Hold::stalls`]).
+pub(super) const STALL_AFTER_BLOCKS: u64 = 8;
+/// Blocks in a row of a stalled motion before a hold counts as leaving.
+pub(super) const STALL_BLOCKS: u32 = 4;
+/// Smallest change per block of a stalled motion, in steady tolerances.
+pub(super) const STALL_TOLS: f64 = 0.25;
+/// Largest extrapolated rest of the motion of a_y cosβ, as a share of |a_y cosβ| (at least
+/// 1 m/s²).
+pub(super) const ENDPOINT_SHARE: f64 = 0.01;
+
+/// The endpoints ([`Trend::endpoint`]) of a signal's last [`ENDPOINT_BLOCKS`] blocks.
+#[derive(Clone, Copy, Debug, Default)]
+struct Endpoints {
+    last: [f64; ENDPOINT_BLOCKS],
+    rho: f64,
+    n: usize,
+}
+
+impl Endpoints {
+    /// Adds the endpoint of the block just completed; a block without one starts again.
+    fn push(&mut self, e: Option<(f64, f64)>) {
+        match e {
+            Some((e, rho)) => {
+                self.last.rotate_left(1);
+                self.last[ENDPOINT_BLOCKS - 1] = e;
+                self.rho = rho;
+                self.n = (self.n + 1).min(ENDPOINT_BLOCKS);
+            }
+            None => self.n = 0,
+        }
+    }
+
+    /// The endpoint and the mode's ratio per block, when the last [`ENDPOINT_BLOCKS`] agree
+    /// within `tol` and within [`ENDPOINT_STILLNESS`] of the signal's change over them.
+    fn agreed(&self, t: &Trend, tol: f64) -> Option<(f64, f64)> {
+        if self.n < ENDPOINT_BLOCKS {
+            return None;
+        }
+        let lo = self.last.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = self.last.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let motion = t.change_over(ENDPOINT_BLOCKS)?.abs();
+        let spread = hi - lo;
+        (spread < tol && spread <= ENDPOINT_STILLNESS * motion)
+            .then_some((self.last[ENDPOINT_BLOCKS - 1], self.rho))
+    }
+}
 
 /// The held-steering test as a [`Driver`]: the steering moves linearly from `delta_start`
 /// to `delta` over `move_s`, then stays.
@@ -88,6 +146,13 @@ pub(super) struct Hold<'a> {
     t_ay: Trend,
     t_beta: Trend,
     t_yaw: Trend,
+    e_ay: Endpoints,
+    e_beta: Endpoints,
+    e_yaw: Endpoints,
+    /// Whether the hold starts from a steady state (the end of a steady hold).
+    from_steady: bool,
+    /// Blocks in a row whose motion stopped slowing down ([`Hold::stalls`]).
+    stalled: u32,
     /// Blocks in a row whose change of a_y cosβ or β grew by [`GROWTH_RATIO`].
     growth: u32,
     /// Blocks in a row whose means were steady while a_y cosβ oscillated within them.
@@ -103,10 +168,18 @@ pub(super) struct Hold<'a> {
 pub(super) struct HoldEnd {
     pub verdict: Verdict,
     pub last: Observation,
+    /// A steady verdict from the extrapolated endpoints: (a_y cosβ, β) there.
+    pub endpoint: Option<(f64, f64)>,
 }
 
 impl<'a> Hold<'a> {
-    pub fn new(cx: &'a Ctx<'a>, delta_start: f64, delta: f64, move_s: f64) -> Self {
+    pub fn new(
+        cx: &'a Ctx<'a>,
+        delta_start: f64,
+        delta: f64,
+        move_s: f64,
+        from_steady: bool,
+    ) -> Self {
         let s = cx.s;
         let h = &s.hold;
         let n_move = s.steps(move_s);
@@ -121,6 +194,11 @@ impl<'a> Hold<'a> {
             t_ay: Trend::new(block),
             t_beta: Trend::new(block),
             t_yaw: Trend::new(block),
+            e_ay: Endpoints::default(),
+            e_beta: Endpoints::default(),
+            e_yaw: Endpoints::default(),
+            from_steady,
+            stalled: 0,
             growth: 0,
             oscillating: 0,
             origin: None,
@@ -150,18 +228,27 @@ impl<'a> Hold<'a> {
         let cx = self.cx;
         let end = super::drive::drive(plant, &mut self, cx, record)?;
         let last = end.last;
+        // An extrapolated verdict reports the state the car settles at.
+        let (ay_vf, q, ay_body) = match end.endpoint {
+            Some((a, b)) => {
+                let q = libm::tan(b);
+                (a, q, a * (1.0 + q * q).sqrt())
+            }
+            None => (last.ay_vf, last.q, last.out.a_y_mps2),
+        };
         let test = HoldTest {
             delta_rad: self.delta,
             verdict: end.verdict,
             bottleneck_ay_vf_mps2: self.bottleneck(end.verdict),
-            ay_corr_mps2: ay_corr(last.ay_vf, last.q, cx.ax_target),
-            ay_vf_mps2: last.ay_vf,
-            ay_body_mps2: last.out.a_y_mps2,
-            beta_rad: libm::atan(last.q),
+            ay_corr_mps2: ay_corr(ay_vf, q, cx.ax_target),
+            ay_vf_mps2: ay_vf,
+            ay_body_mps2: ay_body,
+            beta_rad: libm::atan(q),
             held_s: (plant.steps - i0) as f64 * cx.s.dt_s,
             steps: plant.model_steps - m0,
+            extrapolated: end.endpoint.is_some(),
         };
-        Ok((test, last.q))
+        Ok((test, q))
     }
 
     /// Whether the signal runs away fast: its last change above [`GROWTH_TOLS`] times
@@ -175,6 +262,24 @@ impl<'a> Hold<'a> {
         d2.abs() > GROWTH_TOLS * tol
             && t.dominant_mode()
                 .is_some_and(|m| m.real && m.ratio >= GROWTH_RATIO && m.residual <= GROWTH_RESIDUAL)
+    }
+
+    /// Whether the signal's motion has stopped slowing down: its last change at least
+    /// [`STALL_TOLS`] times `tol`, in the direction the signal moved over the window, and the
+    /// window's changes fitted by one real mode that does not shrink (ratio ≥ 1, residual at
+    /// most [`GROWTH_RESIDUAL`]). From a steady state just below the fold the car's approach
+    /// to the new steady state only slows down (in the fold's normal form ẋ = ε + x², ẋ
+    /// falls as x nears its root); a motion that stops slowing has no steady state ahead: the
+    /// bottleneck above the fold, which the car leaves.
+    fn stalls(t: &Trend, tol: f64) -> bool {
+        let d2 = t.changes().1;
+        let Some(total) = t.change_over(9) else {
+            return false;
+        };
+        d2.abs() >= STALL_TOLS * tol
+            && d2 * total > 0.0
+            && t.dominant_mode()
+                .is_some_and(|m| m.real && m.ratio >= 1.0 && m.residual <= GROWTH_RESIDUAL)
     }
 
     /// Whether the signal's motion decays: at rest already (its last changes far below
@@ -198,7 +303,13 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
     fn sample(&mut self, o: &Observation, _plant: &mut Plant<M>) -> Control<Self::Output> {
         let s = self.cx.s;
         let h = &s.hold;
-        let done = |verdict| Control::Done(Ok(HoldEnd { verdict, last: *o }));
+        let done = |verdict| {
+            Control::Done(Ok(HoldEnd {
+                verdict,
+                last: *o,
+                endpoint: None,
+            }))
+        };
         let beta = libm::atan(o.q);
         let (a0, b0) = *self.origin.get_or_insert((o.ay_vf, beta));
         self.a_peak = self.a_peak.max(o.ay_vf);
@@ -223,16 +334,53 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                         self.slowest = Some((d, self.t_ay.last(), self.t_ay.blocks()));
                     }
                 }
+                self.e_ay.push(self.t_ay.endpoint());
+                self.e_beta.push(self.t_beta.endpoint());
+                self.e_yaw.push(self.t_yaw.endpoint());
                 // The yaw rate must stop moving as a_y does: ψ̇ = a_y / v at steady state.
                 let yaw_tol = h.ay_tol_mps2 / o.v.max(1.0);
-                if self.t_ay.steady(h.ay_tol_mps2)
-                    && self.t_ay.spread() < 2.0 * h.ay_tol_mps2
-                    && self.t_beta.steady(h.beta_tol_rad)
-                    && self.t_yaw.steady(yaw_tol)
+                let clean = self.t_ay.spread() < 2.0 * h.ay_tol_mps2
                     && o.yaw_err_kin < s.clean_peak_yaw_err_radps
-                    && Self::decays(&self.t_ay, h.ay_tol_mps2)
-                {
+                    && Self::decays(&self.t_ay, h.ay_tol_mps2);
+                let (ay_at_rest, beta_at_rest) = (
+                    self.t_ay.steady(h.ay_tol_mps2),
+                    self.t_beta.steady(h.beta_tol_rad),
+                );
+                if clean && ay_at_rest && beta_at_rest && self.t_yaw.steady(yaw_tol) {
                     return done(Verdict::Steady);
+                }
+                // Still moving, but as one decaying mode whose endpoint the last blocks agree
+                // on: the car settles there (a slow mode near the fold takes tens of seconds
+                // to die out; its endpoint is known after a few).
+                let ay_end = self
+                    .e_ay
+                    .agreed(&self.t_ay, h.ay_tol_mps2)
+                    .filter(|(e, _)| {
+                        (e - self.t_ay.last()).abs() <= ENDPOINT_SHARE * e.abs().max(1.0)
+                    });
+                // A state the car reaches only with a time constant beyond `hold.slow_s` is
+                // not one it holds within a held-steering check (`gggv verify` holds 60 s):
+                // not steady, and decided now rather than at `hold.max_s`.
+                if let Some((_, rho)) = ay_end {
+                    if rho > libm::exp(-h.block_s / h.slow_s) {
+                        return done(Verdict::Undecided);
+                    }
+                }
+                let beta_end = self.e_beta.agreed(&self.t_beta, h.beta_tol_rad);
+                let yaw_ok =
+                    self.t_yaw.steady(yaw_tol) || self.e_yaw.agreed(&self.t_yaw, yaw_tol).is_some();
+                if clean
+                    && yaw_ok
+                    && (ay_at_rest || ay_end.is_some())
+                    && (beta_at_rest || beta_end.is_some())
+                {
+                    let a = ay_end.map_or(o.ay_vf, |e| e.0);
+                    let b = beta_end.map_or(beta, |e| e.0);
+                    return Control::Done(Ok(HoldEnd {
+                        verdict: Verdict::Steady,
+                        last: *o,
+                        endpoint: Some((a, b)),
+                    }));
                 }
                 // Steady means over an oscillation that does not die out: the car does not
                 // settle at this δ (it keeps oscillating about its state).
@@ -246,6 +394,13 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                     || Self::grows(&self.t_beta, h.beta_tol_rad);
                 self.growth = if growing { self.growth + 1 } else { 0 };
                 if self.growth >= GROWTH_BLOCKS {
+                    return done(Verdict::Leaving);
+                }
+                let stalling = self.from_steady
+                    && self.t_ay.blocks() >= STALL_AFTER_BLOCKS
+                    && Self::stalls(&self.t_ay, h.ay_tol_mps2);
+                self.stalled = if stalling { self.stalled + 1 } else { 0 };
+                if self.stalled >= STALL_BLOCKS {
                     return done(Verdict::Leaving);
                 }
             }
@@ -270,6 +425,7 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
             _ => Ok(HoldEnd {
                 verdict: Verdict::Leaving,
                 last: *last,
+                endpoint: None,
             }),
         }
     }

@@ -49,21 +49,22 @@ pub(super) fn ay_corr(ay_vf: f64, q: f64, ax: f64) -> f64 {
     ay_vf - ax * (q / (1.0 + q * q).sqrt())
 }
 
-/// Holds δ = `delta` from `start` (whose model is under `delta_start`), the steering moving
-/// there over `move_s`, and returns the test and the plant at its end; `None` when the run
-/// was cancelled.
+/// Holds δ = `delta` from `start` (whose model is under `delta_start`, at a steady state
+/// when `from_steady`), the steering moving there over `move_s`, and returns the test and the
+/// plant at its end; `None` when the run was cancelled.
 pub(super) fn hold<M: VehicleModel>(
     start: &Plant<M>,
     delta_start: f64,
     delta: f64,
     move_s: f64,
+    from_steady: bool,
     cx: &Ctx<'_>,
     record: Option<&mut TimeSeries>,
 ) -> Option<(HoldTest, Plant<M>, f64)> {
     let mut plant = start.clone();
     let i0 = plant.steps;
     let mut rec = record.map(|series| Recorder::new(series, &plant.model, i0, 0.0));
-    let (test, q) = Hold::new(cx, delta_start, delta, move_s)
+    let (test, q) = Hold::new(cx, delta_start, delta, move_s, from_steady)
         .run(&mut plant, rec.as_mut())
         .ok()?;
     Some((test, plant, q))
@@ -179,6 +180,7 @@ pub(super) fn search<M: VehicleModel>(
             .filter(|st| st.delta <= delta)
             .max_by(|a, b| a.delta.total_cmp(&b.delta));
         let resumed;
+        let from_steady = from_hold.is_some();
         let (plant, d_start, move_s) = match from_hold {
             Some(st) => {
                 let slow = if cx.ramp_rate > 0.0 {
@@ -199,7 +201,15 @@ pub(super) fn search<M: VehicleModel>(
             }
         };
         let mut series = holds_record.as_ref().map(|_| TimeSeries::default());
-        let Some((test, end, q)) = hold(plant, d_start, delta, move_s, cx, series.as_mut()) else {
+        let Some((test, end, q)) = hold(
+            plant,
+            d_start,
+            delta,
+            move_s,
+            from_steady,
+            cx,
+            series.as_mut(),
+        ) else {
             found.cancelled = true;
             break;
         };

@@ -8,6 +8,11 @@
 
 /// Block means kept for the mode fit ([`Trend::dominant_mode`]).
 const HISTORY: usize = 10;
+/// Largest relative residual of a one-mode fit that counts as one mode.
+const ONE_MODE_RESIDUAL: f64 = 0.1;
+/// Largest ratio per block of a mode whose endpoint is extrapolated ([`Trend::endpoint`]):
+/// beyond it the rest of the motion is more than 49 times its last change.
+const ENDPOINT_RHO: f64 = 0.98;
 
 /// Means of the last blocks of `block` samples of one signal.
 #[derive(Clone, Copy, Debug)]
@@ -86,11 +91,7 @@ impl Trend {
     /// more than a tenth of them unexplained, by two, d_k = a d_{k−1} + b d_{k−2}, whose
     /// characteristic roots are the modes' ratios (least squares, Prony's method).
     pub fn dominant_mode(&self) -> Option<Mode> {
-        if self.blocks < HISTORY as u64 {
-            return None;
-        }
-        let start = (self.blocks % HISTORY as u64) as usize;
-        let x: [f64; HISTORY] = std::array::from_fn(|k| self.history[(start + k) % HISTORY]);
+        let x = self.window()?;
         let d: [f64; HISTORY - 1] = std::array::from_fn(|k| x[k + 1] - x[k]);
         let scale = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if scale == 0.0 || !scale.is_finite() {
@@ -114,7 +115,7 @@ impl Trend {
             real: true,
             residual: (res1 / energy).sqrt(),
         };
-        if one.residual <= 0.1 {
+        if one.residual <= ONE_MODE_RESIDUAL {
             return Some(one);
         }
         // Two modes: the normal equations of d_k = a d_{k−1} + b d_{k−2}.
@@ -148,6 +149,53 @@ impl Trend {
             real,
             residual: (res2 / energy).sqrt(),
         })
+    }
+
+    /// The last [`HISTORY`] block means, oldest first (`None` before they are known).
+    fn window(&self) -> Option<[f64; HISTORY]> {
+        if self.blocks < HISTORY as u64 {
+            return None;
+        }
+        let start = (self.blocks % HISTORY as u64) as usize;
+        Some(std::array::from_fn(|k| self.history[(start + k) % HISTORY]))
+    }
+
+    /// Where the signal ends if it decays as one real mode: the changes of the last
+    /// [`HISTORY`] block means fitted by d_k = ρ d_{k−1} (least squares), and, when the fit
+    /// explains them (residual at most [`ONE_MODE_RESIDUAL`]) with 0 < ρ ≤ [`ENDPOINT_RHO`],
+    /// the last mean plus the geometric rest of the motion, d·ρ/(1 − ρ), d the fitted last
+    /// change; with it, ρ. `None` otherwise (two modes, a growth, an oscillation, too few
+    /// blocks).
+    pub fn endpoint(&self) -> Option<(f64, f64)> {
+        let x = self.window()?;
+        let d: [f64; HISTORY - 1] = std::array::from_fn(|k| x[k + 1] - x[k]);
+        let (mut num, mut den) = (0.0, 0.0);
+        for k in 1..d.len() {
+            num += d[k] * d[k - 1];
+            den += d[k - 1] * d[k - 1];
+        }
+        if den <= 0.0 || !den.is_finite() {
+            return None;
+        }
+        let rho = num / den;
+        if !(rho > 0.0 && rho <= ENDPOINT_RHO) {
+            return None;
+        }
+        let energy: f64 = d[1..].iter().map(|v| v * v).sum();
+        let res: f64 = (1..d.len()).map(|k| (d[k] - rho * d[k - 1]).powi(2)).sum();
+        if res > ONE_MODE_RESIDUAL * ONE_MODE_RESIDUAL * energy {
+            return None;
+        }
+        let last = d[d.len() - 2] * rho;
+        Some((x[HISTORY - 1] + last * rho / (1.0 - rho), rho))
+    }
+
+    /// The change of the block mean over the last `k` blocks (at most [`HISTORY`] − 1;
+    /// `None` before they are known).
+    pub fn change_over(&self, k: usize) -> Option<f64> {
+        let x = self.window()?;
+        let k = k.min(HISTORY - 1);
+        Some(x[HISTORY - 1] - x[HISTORY - 1 - k])
     }
 
     /// Whether three blocks are complete (so two changes are known).
