@@ -109,10 +109,17 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
     let mut hi = None;
     for (t, h) in done {
         match t.role {
-            Role::Steady if !h.steady => problems.push(format!(
-                "δ = {:.6} rad (largest steady) is not steady held: a_y cosβ moved {:.2e} m/s², β {:.2e} rad",
-                t.delta_rad, h.ay_range_mps2, h.beta_range_rad
-            )),
+            Role::Steady if !h.steady => problems.push(match h.stop {
+                Some(reason) => format!(
+                    "δ = {:.6} rad (largest steady) is not held: the held test from straight running ended early: {}",
+                    t.delta_rad,
+                    crate::maneuver::stop_sentence(reason, None)
+                ),
+                None => format!(
+                    "δ = {:.6} rad (largest steady) is not steady held: a_y cosβ moved {:.2e} m/s², β {:.2e} rad",
+                    t.delta_rad, h.ay_range_mps2, h.beta_range_rad
+                ),
+            }),
             Role::Steady => steady_ay = Some(h.ay_vf_mps2),
             Role::NotSteady => hi = Some((t.delta_rad, *h)),
             Role::Scan if h.steady => {

@@ -87,6 +87,10 @@ pub struct Held {
     pub yaw_err_radps: f64,
     /// Model steps of the test.
     pub steps: u64,
+    /// Why the test ended before its window (the wheels locked or spun, the speed was lost,
+    /// the simulation diverged); `None` when it ran its full length.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop: Option<StopReason>,
 }
 
 /// The test as a [`Driver`].
@@ -107,6 +111,7 @@ struct HeldEnd {
     settled: bool,
     kept: bool,
     last: Observation,
+    stop: Option<StopReason>,
 }
 
 impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
@@ -122,11 +127,12 @@ impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
 
     fn sample(&mut self, o: &Observation, _plant: &mut Plant<M>) -> Control<HeldEnd> {
         let s = self.s;
-        let end = |settled, kept| {
+        let end = |settled, kept: bool| {
             Control::Done(HeldEnd {
                 settled,
                 kept,
                 last: *o,
+                stop: (!kept).then_some(StopReason::SpeedLost),
             })
         };
         if o.active && o.speed_err.abs() > s.speed_loss_mps {
@@ -161,11 +167,12 @@ impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
         Control::Steer(self.delta * share)
     }
 
-    fn interrupted(&mut self, _reason: StopReason, last: &Observation) -> HeldEnd {
+    fn interrupted(&mut self, reason: StopReason, last: &Observation) -> HeldEnd {
         HeldEnd {
             settled: self.start.is_some(),
             kept: false,
             last: *last,
+            stop: Some(reason),
         }
     }
 }
@@ -214,5 +221,6 @@ pub fn held_steering<M: VehicleModel>(
         beta_range_rad: beta_range,
         yaw_err_radps: d.yaw_err,
         steps: plant.model_steps,
+        stop: end.stop,
     }
 }

@@ -67,6 +67,10 @@ pub struct HoldTest {
     /// endpoint, not the last sample.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub extrapolated: bool,
+    /// The time constant of that hold's slow mode [s] (near a fold it grows as
+    /// 1/√(δ_f − δ)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub decay_s: Option<f64>,
 }
 
 /// Blocks in a row at which the fitted dominant mode grows before a hold counts as leaving.
@@ -153,6 +157,9 @@ pub(super) struct Hold<'a> {
     from_steady: bool,
     /// Blocks in a row whose motion stopped slowing down ([`Hold::stalls`]).
     stalled: u32,
+    /// Blocks in a row whose motion shrank more slowly than `hold.slow_s` allows
+    /// ([`Hold::crawls`]).
+    crawled: u32,
     /// Blocks in a row whose change of a_y cosβ or β grew by [`GROWTH_RATIO`].
     growth: u32,
     /// Blocks in a row whose means were steady while a_y cosβ oscillated within them.
@@ -170,6 +177,8 @@ pub(super) struct HoldEnd {
     pub last: Observation,
     /// A steady verdict from the extrapolated endpoints: (a_y cosβ, β) there.
     pub endpoint: Option<(f64, f64)>,
+    /// The ratio per block of the slow mode of a_y cosβ at an extrapolated verdict.
+    pub decay_ratio: Option<f64>,
 }
 
 impl<'a> Hold<'a> {
@@ -199,6 +208,7 @@ impl<'a> Hold<'a> {
             e_yaw: Endpoints::default(),
             from_steady,
             stalled: 0,
+            crawled: 0,
             growth: 0,
             oscillating: 0,
             origin: None,
@@ -247,6 +257,7 @@ impl<'a> Hold<'a> {
             held_s: (plant.steps - i0) as f64 * cx.s.dt_s,
             steps: plant.model_steps - m0,
             extrapolated: end.endpoint.is_some(),
+            decay_s: end.decay_ratio.map(|r| -cx.s.hold.block_s / libm::log(r)),
         };
         Ok((test, q))
     }
@@ -282,6 +293,23 @@ impl<'a> Hold<'a> {
                 .is_some_and(|m| m.real && m.ratio >= 1.0 && m.residual <= GROWTH_RESIDUAL)
     }
 
+    /// Whether the signal's motion is slow: its last change at least [`STALL_TOLS`] times
+    /// `tol`, in the direction the signal moved over the window, and the window's changes
+    /// fitted by one real mode shrinking by less than `slow` per block (residual at most
+    /// [`GROWTH_RESIDUAL`]): a state it may reach only with a time constant beyond
+    /// `hold.slow_s`.
+    fn crawls(t: &Trend, tol: f64, slow: f64) -> bool {
+        let d2 = t.changes().1;
+        let Some(total) = t.change_over(9) else {
+            return false;
+        };
+        d2.abs() >= STALL_TOLS * tol
+            && d2 * total > 0.0
+            && t.dominant_mode().is_some_and(|m| {
+                m.real && m.ratio > slow && m.ratio < 1.0 && m.residual <= GROWTH_RESIDUAL
+            })
+    }
+
     /// Whether the signal's motion decays: at rest already (its last changes far below
     /// `tol`), or its fitted dominant mode below 1 per block.
     fn decays(t: &Trend, tol: f64) -> bool {
@@ -308,6 +336,7 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 verdict,
                 last: *o,
                 endpoint: None,
+                decay_ratio: None,
             }))
         };
         let beta = libm::atan(o.q);
@@ -380,6 +409,7 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                         verdict: Verdict::Steady,
                         last: *o,
                         endpoint: Some((a, b)),
+                        decay_ratio: ay_end.map(|e| e.1),
                     }));
                 }
                 // Steady means over an oscillation that does not die out: the car does not
@@ -402,6 +432,16 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 self.stalled = if stalling { self.stalled + 1 } else { 0 };
                 if self.stalled >= STALL_BLOCKS {
                     return done(Verdict::Leaving);
+                }
+                // From a steady state, a motion that after the same 2 s still shrinks more
+                // slowly than the slowest steady state counted (`hold.slow_s`) does not
+                // end at such a state in time: undecided now, not at `hold.max_s`.
+                let crawling = self.from_steady
+                    && self.t_ay.blocks() >= STALL_AFTER_BLOCKS
+                    && Self::crawls(&self.t_ay, h.ay_tol_mps2, libm::exp(-h.block_s / h.slow_s));
+                self.crawled = if crawling { self.crawled + 1 } else { 0 };
+                if self.crawled >= STALL_BLOCKS {
+                    return done(Verdict::Undecided);
                 }
             }
         }
@@ -426,6 +466,7 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 verdict: Verdict::Leaving,
                 last: *last,
                 endpoint: None,
+                decay_ratio: None,
             }),
         }
     }

@@ -343,7 +343,7 @@ pub struct HoldSettings {
 }
 
 fn slow_s() -> f64 {
-    8.0
+    6.0
 }
 
 fn fold_report_share() -> f64 {

@@ -359,8 +359,20 @@ pub const FIELDS: &[FieldInfo] = &[
     ),
     field(
         "maneuver.hold.fold_max_share",
-        "Fold taken when at most the share above the best hold",
+        "Fold places the next hold when at most the share above the best hold",
         "–",
+        &[],
+    ),
+    field(
+        "maneuver.hold.fold_report_share",
+        "Fold is the limit when at most the share above the best hold",
+        "–",
+        &[],
+    ),
+    field(
+        "maneuver.hold.slow_s",
+        "Hold: slowest settling time constant counted steady",
+        "s",
         &[],
     ),
     field(
@@ -371,7 +383,7 @@ pub const FIELDS: &[FieldInfo] = &[
     ),
     field(
         "maneuver.hold.verified_share",
-        "Fold taken only with a steady hold within the share below it",
+        "Search stops only with a steady hold within the share below the fold",
         "–",
         &[],
     ),
