@@ -97,9 +97,10 @@ pub(super) const STALL_AFTER_BLOCKS: u64 = 8;
 pub(super) const STALL_BLOCKS: u32 = 4;
 /// Smallest change per block of a stalled motion, in steady tolerances.
 pub(super) const STALL_TOLS: f64 = 0.25;
-/// Largest extrapolated rest of the motion of a_y cosβ, as a share of |a_y cosβ| (at least
-/// 1 m/s²).
-pub(super) const ENDPOINT_SHARE: f64 = 0.01;
+/// Largest extrapolated rest of the motion of a_y cosβ, in steady tolerances: near a fold the
+/// approach is slower than exponential at first, so an endpoint extrapolated from it lies low
+/// by a share of that rest; bounding the rest bounds the error.
+pub(super) const ENDPOINT_TOLS: f64 = 10.0;
 
 /// The endpoints ([`Trend::endpoint`]) of a signal's last [`ENDPOINT_BLOCKS`] blocks.
 #[derive(Clone, Copy, Debug, Default)]
@@ -157,9 +158,6 @@ pub(super) struct Hold<'a> {
     from_steady: bool,
     /// Blocks in a row whose motion stopped slowing down ([`Hold::stalls`]).
     stalled: u32,
-    /// Blocks in a row whose motion shrank more slowly than `hold.slow_s` allows
-    /// ([`Hold::crawls`]).
-    crawled: u32,
     /// Blocks in a row whose change of a_y cosβ or β grew by [`GROWTH_RATIO`].
     growth: u32,
     /// Blocks in a row whose means were steady while a_y cosβ oscillated within them.
@@ -208,7 +206,6 @@ impl<'a> Hold<'a> {
             e_yaw: Endpoints::default(),
             from_steady,
             stalled: 0,
-            crawled: 0,
             growth: 0,
             oscillating: 0,
             origin: None,
@@ -293,23 +290,6 @@ impl<'a> Hold<'a> {
                 .is_some_and(|m| m.real && m.ratio >= 1.0 && m.residual <= GROWTH_RESIDUAL)
     }
 
-    /// Whether the signal's motion is slow: its last change at least [`STALL_TOLS`] times
-    /// `tol`, in the direction the signal moved over the window, and the window's changes
-    /// fitted by one real mode shrinking by less than `slow` per block (residual at most
-    /// [`GROWTH_RESIDUAL`]): a state it may reach only with a time constant beyond
-    /// `hold.slow_s`.
-    fn crawls(t: &Trend, tol: f64, slow: f64) -> bool {
-        let d2 = t.changes().1;
-        let Some(total) = t.change_over(9) else {
-            return false;
-        };
-        d2.abs() >= STALL_TOLS * tol
-            && d2 * total > 0.0
-            && t.dominant_mode().is_some_and(|m| {
-                m.real && m.ratio > slow && m.ratio < 1.0 && m.residual <= GROWTH_RESIDUAL
-            })
-    }
-
     /// Whether the signal's motion decays: at rest already (its last changes far below
     /// `tol`), or its fitted dominant mode below 1 per block.
     fn decays(t: &Trend, tol: f64) -> bool {
@@ -384,17 +364,7 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 let ay_end = self
                     .e_ay
                     .agreed(&self.t_ay, h.ay_tol_mps2)
-                    .filter(|(e, _)| {
-                        (e - self.t_ay.last()).abs() <= ENDPOINT_SHARE * e.abs().max(1.0)
-                    });
-                // A state the car reaches only with a time constant beyond `hold.slow_s` is
-                // not one it holds within a held-steering check (`gggv verify` holds 60 s):
-                // not steady, and decided now rather than at `hold.max_s`.
-                if let Some((_, rho)) = ay_end {
-                    if rho > libm::exp(-h.block_s / h.slow_s) {
-                        return done(Verdict::Undecided);
-                    }
-                }
+                    .filter(|(e, _)| (e - self.t_ay.last()).abs() <= ENDPOINT_TOLS * h.ay_tol_mps2);
                 let beta_end = self.e_beta.agreed(&self.t_beta, h.beta_tol_rad);
                 let yaw_ok =
                     self.t_yaw.steady(yaw_tol) || self.e_yaw.agreed(&self.t_yaw, yaw_tol).is_some();
@@ -432,16 +402,6 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 self.stalled = if stalling { self.stalled + 1 } else { 0 };
                 if self.stalled >= STALL_BLOCKS {
                     return done(Verdict::Leaving);
-                }
-                // From a steady state, a motion that after the same 2 s still shrinks more
-                // slowly than the slowest steady state counted (`hold.slow_s`) does not
-                // end at such a state in time: undecided now, not at `hold.max_s`.
-                let crawling = self.from_steady
-                    && self.t_ay.blocks() >= STALL_AFTER_BLOCKS
-                    && Self::crawls(&self.t_ay, h.ay_tol_mps2, libm::exp(-h.block_s / h.slow_s));
-                self.crawled = if crawling { self.crawled + 1 } else { 0 };
-                if self.crawled >= STALL_BLOCKS {
-                    return done(Verdict::Undecided);
                 }
             }
         }

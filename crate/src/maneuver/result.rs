@@ -148,7 +148,7 @@ fn after_ramp<M: VehicleModel>(
     let mut detail = ramp_detail(e.limit.as_ref());
     detail.method = LimitMethod::StabilitySearch;
     detail.bracket_rad = Some([found.bracket.0, found.bracket.1]);
-    let fold = accepted_fold(&found, s.hold.fold_report_share);
+    let fold = accepted_fold(&found, s.hold.fold_max_share);
     detail.holds = found.holds;
     let (status, reason, limit) = match (found.cancelled, found.best) {
         (true, _) => (Status::Failed, StopReason::Cancelled, None),

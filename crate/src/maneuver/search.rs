@@ -114,49 +114,6 @@ impl Branch {
     }
 }
 
-/// Where the slow mode of the two top steady holds places the fold (δ_f), and the hold whose
-/// slow mode has the time constant `tau` ([`HoldTest::decay_s`]). Near a fold the slow
-/// mode's rate λ = 1/τ falls to 0 as √(δ_f − δ) and a_y cosβ rises to a_f linearly in λ, so
-/// two steady holds (δ₁ < δ₂, λ₁ > λ₂) give δ_f = δ₂ + (δ₂ − δ₁)·λ₂²/(λ₁² − λ₂²), the δ of
-/// rate λ as δ_f − (δ_f − δ₂)·(λ/λ₂)², and the a_y cosβ to be gained up to rate λ_s as
-/// (a₂ − a₁)/(λ₁ − λ₂)·(λ₂ − λ_s).
-#[derive(Clone, Copy, Debug)]
-struct SlowMode {
-    /// The δ whose slow mode has the time constant asked for [rad].
-    delta_at: f64,
-    /// a_y cosβ still to be gained from the top steady hold to the slowest counted one [m/s²].
-    gain: f64,
-}
-
-fn slow_mode(tests: &[(HoldTest, f64)], tau: f64, slow_s: f64) -> Option<SlowMode> {
-    let mut top: [Option<&HoldTest>; 2] = [None, None];
-    for (t, _) in tests {
-        if top[1].is_none_or(|b| t.delta_rad > b.delta_rad) {
-            top = [top[1], Some(t)];
-        } else if top[0].is_none_or(|a| t.delta_rad > a.delta_rad) {
-            top[0] = Some(t);
-        }
-    }
-    let (h1, h2) = (top[0]?, top[1]?);
-    let (l1, l2) = (1.0 / h1.decay_s?, 1.0 / h2.decay_s?);
-    if !(l1 > l2 && l2 > 0.0 && h2.delta_rad > h1.delta_rad) {
-        return None;
-    }
-    let (d1, d2) = (h1.delta_rad, h2.delta_rad);
-    let df = d2 + (d2 - d1) * l2 * l2 / (l1 * l1 - l2 * l2);
-    let l = 1.0 / tau;
-    let delta_at = df - (df - d2) * (l / l2) * (l / l2);
-    let k = (h2.ay_vf_mps2 - h1.ay_vf_mps2) / (l1 - l2);
-    let gain = (k * (l2 - 1.0 / slow_s)).max(0.0);
-    (delta_at.is_finite() && gain.is_finite()).then_some(SlowMode { delta_at, gain })
-}
-
-/// Share of the a_y cosβ of the top steady hold below which what the slow modes predict is
-/// still to be gained (up to the slowest steady state counted, `hold.slow_s`) ends the search.
-const SLOW_GAIN_SHARE: f64 = 0.005;
-/// The time constant the next hold aims at, as a share of `hold.slow_s`.
-const SLOW_AIM: f64 = 0.75;
-
 /// Holds after which a search that found no steady one gives up.
 const NONE_STEADY_HOLDS: usize = 5;
 
@@ -291,7 +248,6 @@ pub(super) fn search<M: VehicleModel>(
             None
         };
         let best_vf = steady.iter().map(|p| p.1).fold(f64::MIN, f64::max);
-        let slow = slow_mode(&branch.tests, SLOW_AIM * h.slow_s, h.slow_s);
         // A fit is credible within `fold_max_share` of the best hold, and, where the car was
         // seen lingering at the fold before it left, no more than `fit_rel_tol` above that.
         let credible = fit.filter(|f| {
@@ -305,24 +261,6 @@ pub(super) fn search<M: VehicleModel>(
                 (d > d0 * (1.0 + h.delta_rel_tol)).then_some(d)
             }
             Some(lo) if hi - lo <= h.delta_rel_tol * hi => None,
-            // The top steady hold is within `SLOW_GAIN_SHARE` of the slowest steady state
-            // counted, and the car was seen to leave above it.
-            Some(_)
-                if left.is_finite()
-                    && slow.is_some_and(|m| m.gain <= SLOW_GAIN_SHARE * best_vf.abs()) =>
-            {
-                None
-            }
-            // The slow modes place the next hold where the car settles with a time constant
-            // a little below the slowest counted.
-            Some(lo)
-                if slow.is_some_and(|m| {
-                    m.delta_at > lo * (1.0 + h.delta_rel_tol)
-                        && m.delta_at < hi * (1.0 - h.delta_rel_tol)
-                }) =>
-            {
-                slow.map(|m| m.delta_at)
-            }
             // Two fits in a row that agree, or a fit that agrees with the bottleneck of the car
             // that left: the fold is known.
             // The fold is known, and a steady hold lies within `verified_share` below it.

@@ -308,11 +308,6 @@ pub struct HoldSettings {
     pub leave_ay_share: f64,
     /// Longest hold [s]; a hold still undecided then counts as not steady.
     pub max_s: f64,
-    /// Longest time constant of a hold's slow mode [s]: a hold that settles more slowly (just
-    /// below the fold the slow mode's rate goes to 0 as √(δ_f − δ)) counts as undecided, not
-    /// steady, as soon as that rate is known.
-    #[serde(default = "slow_s")]
-    pub slow_s: f64,
     /// The search stops when the best steady a_y cosβ is within this share of the fold
     /// value fitted to the steady holds (a_y ≈ a_f − c·√(δ_f − δ)).
     pub ay_rel_tol: f64,
@@ -320,15 +315,10 @@ pub struct HoldSettings {
     pub delta_rel_tol: f64,
     /// Most held-steering tests per run.
     pub max_holds: usize,
-    /// A fold fitted through the three steady holds below the bracket's top (a cosβ = a_f −
-    /// c·√(δ_f − δ), δ_f within the bracket) places the search's next hold when it lies at
-    /// most this share above the best steady hold.
+    /// The limit is the fold fitted through the three steady holds below the bracket's top
+    /// (a cosβ = a_f − c·√(δ_f − δ), δ_f within the bracket) when that fold lies at most this
+    /// share above the best steady hold; otherwise the best steady hold itself.
     pub fold_max_share: f64,
-    /// The limit is that fold when it lies at most this share above the best steady hold
-    /// (within what a held-steering check of the hold confirms, `gggv verify`'s 1 %);
-    /// otherwise the best steady hold itself: never more than a held steady state shows.
-    #[serde(default = "fold_report_share")]
-    pub fold_report_share: f64,
     /// The search stops when two fold fits in a row, each after a new hold, agree within this
     /// share of a_f, or a fit agrees this well with the a_y at which a car that left lingered
     /// (its bottleneck); a fit more than this share above that bottleneck is not taken.
@@ -342,16 +332,8 @@ pub struct HoldSettings {
     pub verified_share: f64,
 }
 
-fn slow_s() -> f64 {
-    6.0
-}
-
-fn fold_report_share() -> f64 {
-    0.009
-}
-
 fn verified_share() -> f64 {
-    0.008
+    0.005
 }
 
 fn fit_rel_tol() -> f64 {
@@ -368,12 +350,10 @@ impl Default for HoldSettings {
             leave_beta_rad: 0.05,
             leave_ay_share: 0.25,
             max_s: 30.0,
-            slow_s: slow_s(),
             ay_rel_tol: 0.01,
             delta_rel_tol: 5e-4,
             max_holds: 16,
             fold_max_share: 0.04,
-            fold_report_share: fold_report_share(),
             fit_rel_tol: fit_rel_tol(),
             verified_share: verified_share(),
         }
@@ -574,18 +554,11 @@ impl HoldSettings {
         p("leave_beta_rad", self.leave_beta_rad)?;
         p("leave_ay_share", self.leave_ay_share)?;
         p("max_s", self.max_s)?;
-        p("slow_s", self.slow_s)?;
         p("ay_rel_tol", self.ay_rel_tol)?;
         p("delta_rel_tol", self.delta_rel_tol)?;
         error::within(
             "maneuver.hold.verified_share",
             self.verified_share,
-            0.0,
-            0.1,
-        )?;
-        error::within(
-            "maneuver.hold.fold_report_share",
-            self.fold_report_share,
             0.0,
             0.1,
         )?;

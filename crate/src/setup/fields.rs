@@ -359,20 +359,8 @@ pub const FIELDS: &[FieldInfo] = &[
     ),
     field(
         "maneuver.hold.fold_max_share",
-        "Fold places the next hold when at most the share above the best hold",
+        "Fold taken when at most the share above the best hold",
         "–",
-        &[],
-    ),
-    field(
-        "maneuver.hold.fold_report_share",
-        "Fold is the limit when at most the share above the best hold",
-        "–",
-        &[],
-    ),
-    field(
-        "maneuver.hold.slow_s",
-        "Hold: slowest settling time constant counted steady",
-        "s",
         &[],
     ),
     field(
@@ -383,7 +371,7 @@ pub const FIELDS: &[FieldInfo] = &[
     ),
     field(
         "maneuver.hold.verified_share",
-        "Search stops only with a steady hold within the share below the fold",
+        "Fold taken only with a steady hold within the share below it",
         "–",
         &[],
     ),
