@@ -31,12 +31,6 @@ pub fn clamp(v: f64, lo: f64, hi: f64) -> f64 {
     min(max(v, lo), hi)
 }
 
-/// sgn(u) = copysign(1, u): +1 for +0, −1 for −0 (spec §5.4, §8 item 12).
-#[inline(always)]
-pub fn sgn(u: f64) -> f64 {
-    1.0_f64.copysign(u)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -49,8 +43,5 @@ mod tests {
         assert_eq!(clamp(5.0, -1.0, 1.0), 1.0);
         assert_eq!(clamp(-5.0, -1.0, 1.0), -1.0);
         assert!(clamp(f64::NAN, -1.0, 1.0).is_nan());
-        assert_eq!(sgn(0.0), 1.0);
-        assert_eq!(sgn(-0.0), -1.0);
-        assert_eq!(sgn(-3.0), -1.0);
     }
 }

@@ -25,6 +25,7 @@ pub mod aero;
 pub mod double_track;
 pub mod drivetrain;
 pub mod external;
+pub mod lanes;
 mod math;
 mod model;
 pub mod params;

@@ -348,8 +348,9 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
         let t_x = 0.3 / speed;
         let sigma = 0.5 / t_x;
         let mut h = f64::INFINITY;
+        let stiffness = self.dynamics.slip_stiffness_n(fz);
         for i in 0..4 {
-            let k = lambda[i].abs() * self.dynamics.slip_stiffness_n(i, fz[i]);
+            let k = lambda[i].abs() * stiffness[i];
             let r = c.radius_m[i];
             let w2 = r * r * k / (inertia[i] * t_x * v_x.max(3.0));
             if w2 > sigma * sigma {

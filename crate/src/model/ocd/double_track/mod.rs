@@ -9,7 +9,9 @@ pub use params::{DoubleTrackParams, VD_PREFIX};
 
 use super::aero::{AeroLoads, AeroModel};
 use super::external::ExternalInfluences;
-use super::math::{clamp, max, min};
+use super::lanes::fdlibm::atan;
+use super::lanes::F4;
+use super::math::clamp;
 use super::state::*;
 use super::table::Table;
 use super::tire::TireModel;
@@ -53,7 +55,7 @@ pub struct StageReport {
 pub struct DoubleTrack<T: TireModel, A: AeroModel> {
     c: Constants,
     radius_scale: Table,
-    tires: [T; 4],
+    tires: T,
     aero: A,
 }
 
@@ -63,7 +65,7 @@ impl<T: TireModel, A: AeroModel> DoubleTrack<T, A> {
         let c = Constants::new(p);
         Self {
             radius_scale: Table::new(&p.radius_scale_velocity_mps, &p.radius_scale_factors),
-            tires: std::array::from_fn(|i| T::new(&tires[i], c.camber_rad[i])),
+            tires: T::new(tires, c.camber_rad),
             aero,
             c,
         }
@@ -74,13 +76,13 @@ impl<T: TireModel, A: AeroModel> DoubleTrack<T, A> {
         &self.c
     }
 
-    /// The longitudinal slip stiffness ∂F_x/∂κ of wheel `i`'s tire at κ = 0, α = 0 under
-    /// load `fz_n` [N per unit slip] (before λ), by a central difference over κ = ±1e-4.
-    pub fn slip_stiffness_n(&self, i: usize, fz_n: f64) -> f64 {
+    /// The longitudinal slip stiffnesses ∂F_x/∂κ of the four tires at κ = 0, α = 0 under
+    /// loads `fz_n` [N per unit slip] (before λ), by a central difference over κ = ±1e-4.
+    pub fn slip_stiffness_n(&self, fz_n: [f64; 4]) -> [f64; 4] {
         let dk = 1e-4;
-        let tire = &self.tires[i];
-        let fz = fz_n.max(0.001);
-        (tire.forces(dk, 0.0, fz)[0] - tire.forces(-dk, 0.0, fz)[0]) / (2.0 * dk)
+        let fz = F4::new(fz_n.map(|f| f.max(0.001)));
+        let at = |kappa: f64| self.tires.forces(F4::splat(kappa), F4::splat(0.0), fz)[0];
+        ((at(dk) - at(-dk)) / (2.0 * dk)).to_array()
     }
 
     /// Evaluates the 28 vehicle-dynamics derivatives of `x` into `dx[0..28]` (spec §4).
@@ -114,64 +116,64 @@ impl<T: TireModel, A: AeroModel> DoubleTrack<T, A> {
         for i in 2..4 {
             (sin_d[i], cos_d[i]) = c.toe_sin_cos[i];
         }
+        let (sin_d, cos_d) = (F4::new(sin_d), F4::new(cos_d));
         let radius_scale = self.radius_scale.eval(v_x);
 
         let at_rest =
             v_x * v_x < 0.001 && v_y * v_y < 0.001 && omega_lag.iter().all(|&w| w * w < 0.001);
 
-        let mut fx = [0.0; 4];
-        let mut fy = [0.0; 4];
-        let mut fz = [0.0; 4];
-        let mut f_ts = [0.0; 4];
-        let mut e = [0.0; 4];
-        let mut e_dot = [0.0; 4];
+        // §4.2 kinematics and §4.3 slips with relaxation, the four wheels as lanes.
+        let lanes = |i: usize| F4::new([x[i], x[i + 1], x[i + 2], x[i + 3]]);
+        let u = v_x + r * F4::new(c.u_lever_m);
+        let w = v_y + r * F4::new(c.w_lever_m);
+        let v_tx = cos_d * u + sin_d * w;
+        let v_ty = -sin_d * u + cos_d * w;
+        let r_d = F4::new(c.radius_m) * radius_scale;
+        let v_r = r_d * F4::new(*omega_lag);
+        let kappa_target = ((v_r - v_tx) / v_tx.max(F4::splat(3.0))).clamp(-1.0, 1.0);
+        // −atan2(v_ty, max(1, v_tx)) = −atan(v_ty / max(1, v_tx)), the same bits for a
+        // positive x (libm's atan2 is ±atan(|y/x|) there).
+        let alpha_target = -atan(v_ty / v_tx.max(F4::splat(1.0)));
+        let speed = v_tx.abs().clamp(10.0, 100.0);
+        let kappa = lanes(KAPPA);
+        let alpha = lanes(ALPHA);
+        let kappa_dot = (kappa_target - kappa) / (0.3 / speed);
+        let alpha_dot = (alpha_target - alpha) / (0.2 / speed);
+
+        // §4.4 tire springs.
+        let f_ts = (F4::new(c.tire_stiffness_npm) * (lanes(ZW) - F4::new(c.tire_static_m)))
+            .min(F4::splat(-0.001));
+        let fz = -f_ts;
+
+        // §4.5 tire forces: relaxed slips, mirrored, λ-scaled, rotated to the body.
+        let (f_tx, f_ty) = if at_rest {
+            (F4::splat(0.0), F4::splat(0.0))
+        } else {
+            let q = F4::new(MIRROR);
+            let lambda = F4::new(ext.lambda_mue);
+            let [fx_hat, fy_hat] = self.tires.forces(kappa, q * alpha, fz);
+            (lambda * fx_hat, q * lambda * fy_hat)
+        };
+        let fx = (cos_d * f_tx - sin_d * f_ty).to_array();
+        let fy = (sin_d * f_tx + cos_d * f_ty).to_array();
+
+        // §4.6 spring travel and damper speed.
+        let (roll, pitch) = (F4::new(c.roll_lever_m), F4::new(c.pitch_lever_m));
+        let e =
+            (-F4::new(c.spring_static_m) + z + phi * roll + theta * pitch - lanes(ZW)).to_array();
+        let e_dot = (v_z + p_rate * roll + q_rate * pitch - lanes(VZW)).to_array();
+
+        // §4.7 rolling resistance and load torque.
+        rep.load_torque_nm = ((f_tx + c.c_rr * fz) * r_d).to_array();
+        rep.fx_tire_n = f_tx.to_array();
+        rep.fy_tire_n = f_ty.to_array();
+        rep.kappa = kappa.to_array();
+        rep.alpha_rad = alpha.to_array();
+        rep.alpha_target_rad = alpha_target.to_array();
+        let (f_ts, fz) = (f_ts.to_array(), fz.to_array());
         for i in 0..4 {
-            // §4.2 kinematics and §4.3 slips with relaxation.
-            let u = v_x + r * c.u_lever_m[i];
-            let w = v_y + r * c.w_lever_m[i];
-            let v_tx = cos_d[i] * u + sin_d[i] * w;
-            let v_ty = -sin_d[i] * u + cos_d[i] * w;
-            let r_d = c.radius_m[i] * radius_scale;
-            let v_r = r_d * omega_lag[i];
-            let kappa_target = clamp((v_r - v_tx) / max(3.0, v_tx), -1.0, 1.0);
-            let alpha_target = -libm::atan2(v_ty, max(1.0, v_tx));
-            let speed = clamp(v_tx.abs(), 10.0, 100.0);
-            let kappa = x[KAPPA + i];
-            let alpha = x[ALPHA + i];
-            dx[KAPPA + i] = (kappa_target - kappa) / (0.3 / speed);
-            dx[ALPHA + i] = (alpha_target - alpha) / (0.2 / speed);
-
-            // §4.4 tire springs.
-            f_ts[i] = min(
-                c.tire_stiffness_npm[i] * (x[ZW + i] - c.tire_static_m[i]),
-                -0.001,
-            );
-            fz[i] = -f_ts[i];
-
-            // §4.5 tire forces: relaxed slips, mirrored, λ-scaled, rotated to the body.
-            let (f_tx, f_ty) = if at_rest {
-                (0.0, 0.0)
-            } else {
-                let q = MIRROR[i];
-                let lambda = ext.lambda_mue[i];
-                let [fx_hat, fy_hat] = self.tires[i].forces(kappa, q * alpha, fz[i]);
-                (lambda * fx_hat, q * lambda * fy_hat)
-            };
-            fx[i] = cos_d[i] * f_tx - sin_d[i] * f_ty;
-            fy[i] = sin_d[i] * f_tx + cos_d[i] * f_ty;
-
-            // §4.6 spring travel and damper speed.
-            e[i] = -c.spring_static_m[i] + z + phi * c.roll_lever_m[i] + theta * c.pitch_lever_m[i]
-                - x[ZW + i];
-            e_dot[i] = v_z + p_rate * c.roll_lever_m[i] + q_rate * c.pitch_lever_m[i] - x[VZW + i];
-
-            // §4.7 rolling resistance and load torque.
-            rep.load_torque_nm[i] = (f_tx + c.c_rr * fz[i]) * r_d;
-            rep.fx_tire_n[i] = f_tx;
-            rep.fy_tire_n[i] = f_ty;
-            rep.kappa[i] = kappa;
-            rep.alpha_rad[i] = alpha;
-            rep.alpha_target_rad[i] = alpha_target;
+            dx[KAPPA + i] = kappa_dot.lane(i);
+            dx[ALPHA + i] = alpha_dot.lane(i);
         }
 
         // §4.6 suspension forces: spring, damper, anti-roll bar, roll/pitch-centre jacking.

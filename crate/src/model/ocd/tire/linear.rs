@@ -1,6 +1,7 @@
 //! LINEAR tire (spec §5.1): forces proportional to slip and load.
 
 use super::TireModel;
+use crate::model::ocd::lanes::F4;
 use crate::model::ocd::params::schema::ocd_params;
 
 ocd_params! {
@@ -14,25 +15,25 @@ ocd_params! {
     }
 }
 
-/// The LINEAR tire of one wheel.
+/// The four LINEAR tires, one lane each.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinearTire {
-    c_sx: f64,
-    c_alpha: f64,
+    c_sx: F4,
+    c_alpha: F4,
 }
 
 impl TireModel for LinearTire {
     type Params = LinearTireParams;
 
-    fn new(p: &LinearTireParams, _camber_rad: f64) -> Self {
+    fn new(p: &[LinearTireParams; 4], _camber_rad: [f64; 4]) -> Self {
         Self {
-            c_sx: p.c_sx_per_slip,
-            c_alpha: p.c_alpha_per_rad,
+            c_sx: F4::new(p.each_ref().map(|p| p.c_sx_per_slip)),
+            c_alpha: F4::new(p.each_ref().map(|p| p.c_alpha_per_rad)),
         }
     }
 
     #[inline(always)]
-    fn forces(&self, kappa: f64, alpha_rad: f64, fz_n: f64) -> [f64; 2] {
+    fn forces(&self, kappa: F4, alpha_rad: F4, fz_n: F4) -> [F4; 2] {
         [self.c_sx * kappa * fz_n, self.c_alpha * alpha_rad * fz_n]
     }
 }

@@ -2,6 +2,7 @@
 
 use super::magic::{argument, ShapeFactor};
 use super::TireModel;
+use crate::model::ocd::lanes::F4;
 use crate::model::ocd::params::schema::ocd_params;
 
 ocd_params! {
@@ -26,28 +27,29 @@ ocd_params! {
     }
 }
 
-/// One magic-formula curve D sin(C atan(B u − E(B u − atan B u))) with C resolved.
+/// One magic-formula curve D sin(C atan(B u − E(B u − atan B u))) with C resolved, of
+/// the four tires.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Curve {
     /// Stiffness factor B.
-    pub b: f64,
+    pub b: F4,
     /// Shape factor C.
     pub c: ShapeFactor,
     /// Peak factor D.
-    pub d: f64,
+    pub d: F4,
     /// Curvature factor E.
-    pub e: f64,
+    pub e: F4,
 }
 
 impl Curve {
     /// MF(B, C, D, E; u) with the peak `d` given (MF_SIMPLE_EXTENDED changes it with load).
     #[inline(always)]
-    pub fn eval_with_peak(&self, d: f64, u: f64) -> f64 {
+    pub fn eval_with_peak(&self, d: F4, u: F4) -> F4 {
         d * self.c.sin_c_atan(argument(self.b, self.e, u))
     }
 }
 
-/// The MF_SIMPLE tire of one wheel.
+/// The four MF_SIMPLE tires, one lane each.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MfSimpleTire {
     /// Longitudinal curve.
@@ -59,14 +61,7 @@ pub struct MfSimpleTire {
 impl MfSimpleTire {
     /// (F_x, F_y) for slip κ and tan α with the peaks `d_x`, `d_y`.
     #[inline(always)]
-    pub fn forces_tan(
-        &self,
-        kappa: f64,
-        tan_alpha: f64,
-        fz_n: f64,
-        d_x: f64,
-        d_y: f64,
-    ) -> [f64; 2] {
+    pub fn forces_tan(&self, kappa: F4, tan_alpha: F4, fz_n: F4, d_x: F4, d_y: F4) -> [F4; 2] {
         [
             fz_n * self.x.eval_with_peak(d_x, kappa),
             fz_n * self.y.eval_with_peak(d_y, tan_alpha),
@@ -77,25 +72,31 @@ impl MfSimpleTire {
 impl TireModel for MfSimpleTire {
     type Params = MfSimpleParams;
 
-    fn new(p: &MfSimpleParams, _camber_rad: f64) -> Self {
+    fn new(p: &[MfSimpleParams; 4], _camber_rad: [f64; 4]) -> Self {
+        // A coefficient of the four wheels, one lane each.
+        macro_rules! w {
+            ($field:ident) => {
+                F4::new(p.each_ref().map(|p| p.$field))
+            };
+        }
         Self {
             x: Curve {
-                b: p.b_x,
-                c: ShapeFactor::new(p.c_x),
-                d: p.d_x,
-                e: p.e_x,
+                b: w!(b_x),
+                c: ShapeFactor::new(w!(c_x)),
+                d: w!(d_x),
+                e: w!(e_x),
             },
             y: Curve {
-                b: p.b_y,
-                c: ShapeFactor::new(p.c_y),
-                d: p.d_y,
-                e: p.e_y,
+                b: w!(b_y),
+                c: ShapeFactor::new(w!(c_y)),
+                d: w!(d_y),
+                e: w!(e_y),
             },
         }
     }
 
     #[inline(always)]
-    fn forces(&self, kappa: f64, alpha_rad: f64, fz_n: f64) -> [f64; 2] {
-        self.forces_tan(kappa, libm::tan(alpha_rad), fz_n, self.x.d, self.y.d)
+    fn forces(&self, kappa: F4, alpha_rad: F4, fz_n: F4) -> [F4; 2] {
+        self.forces_tan(kappa, alpha_rad.map(libm::tan), fz_n, self.x.d, self.y.d)
     }
 }

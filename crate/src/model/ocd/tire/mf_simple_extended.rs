@@ -3,6 +3,7 @@
 
 use super::mf_simple::{MfSimpleParams, MfSimpleTire};
 use super::TireModel;
+use crate::model::ocd::lanes::F4;
 use crate::model::ocd::math::clamp;
 use crate::model::ocd::params::schema::{ocd_params, Visitor};
 
@@ -33,12 +34,12 @@ impl MfSimpleExtendedParams {
     }
 }
 
-/// The MF_SIMPLE_EXTENDED tire of one wheel.
+/// The four MF_SIMPLE_EXTENDED tires, one lane each.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MfSimpleExtendedTire {
     simple: MfSimpleTire,
-    fnomin_n: f64,
-    pdy2: f64,
+    fnomin_n: F4,
+    pdy2: F4,
 }
 
 /// ±0.45π, the clamp of α before tan (spec §5.3).
@@ -47,27 +48,27 @@ const ALPHA_LIMIT_RAD: f64 = 0.45 * std::f64::consts::PI;
 impl TireModel for MfSimpleExtendedTire {
     type Params = MfSimpleExtendedParams;
 
-    fn new(p: &MfSimpleExtendedParams, camber_rad: f64) -> Self {
+    fn new(p: &[MfSimpleExtendedParams; 4], camber_rad: [f64; 4]) -> Self {
         Self {
-            simple: MfSimpleTire::new(&p.simple, camber_rad),
-            fnomin_n: p.extension.fnomin_n,
-            pdy2: p.extension.pdy2,
+            simple: MfSimpleTire::new(&p.each_ref().map(|p| p.simple.clone()), camber_rad),
+            fnomin_n: F4::new(p.each_ref().map(|p| p.extension.fnomin_n)),
+            pdy2: F4::new(p.each_ref().map(|p| p.extension.pdy2)),
         }
     }
 
     #[inline(always)]
-    fn forces(&self, kappa: f64, alpha_rad: f64, fz_n: f64) -> [f64; 2] {
-        let s_y = libm::tan(clamp(alpha_rad, -ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD));
+    fn forces(&self, kappa: F4, alpha_rad: F4, fz_n: F4) -> [F4; 2] {
+        let s_y = alpha_rad.map(|a| libm::tan(clamp(a, -ALPHA_LIMIT_RAD, ALPHA_LIMIT_RAD)));
         let s = (s_y * s_y + kappa * kappa).sqrt();
         let d = (fz_n - self.fnomin_n) / self.fnomin_n;
         let d_x = self.simple.x.d + self.pdy2 * d;
         let d_y = self.simple.y.d + self.pdy2 * d;
         // MF_SIMPLE at κ' = s and α' = atan s, whose tan is s again (exact identity).
         let [fx, fy] = self.simple.forces_tan(s, s, fz_n, d_x, d_y);
-        if s < 1e-6 {
-            [fx, fy]
-        } else {
-            [fx * kappa / s, fy * s_y / s]
-        }
+        let tiny = s.lt(F4::splat(1e-6));
+        [
+            F4::select(tiny, fx, fx * kappa / s),
+            F4::select(tiny, fy, fy * s_y / s),
+        ]
     }
 }

@@ -1,6 +1,6 @@
 //! The four stateless tire models (spec §5) behind one static interface.
 //!
-//! A [`TireModel`] value is the tire of one wheel with its parameters and its fixed camber
+//! A [`TireModel`] value is the four tires of the car with their parameters and fixed cambers
 //! resolved; [`TireModel::forces`] is the per-call evaluation in OCD conventions (§4.3, §4.5).
 
 mod linear;
@@ -17,23 +17,27 @@ pub use mf_simple_extended::{
     MfSimpleExtendedParams, MfSimpleExtendedTire, MfSimpleExtensionParams,
 };
 
+use super::lanes::F4;
 use super::params::schema::Visitor;
 
-/// A tire model of one wheel: parameters and camber resolved at construction.
+/// A tire model: the four tires of the car (FL, FR, RL, RR), each with its parameters and
+/// its fixed camber resolved at construction, evaluated together (one [`F4`] lane per
+/// tire, so the formula is written once and the four evaluations vectorise).
 pub trait TireModel: Clone + std::fmt::Debug + Send + Sync + 'static {
     /// The parameter set of one wheel.
     type Params: Clone + std::fmt::Debug + PartialEq;
 
-    /// Resolves `params` for a wheel with camber γ = `camber_rad` (tire-model convention,
-    /// γ > 0 clockwise seen from behind; the vehicle passes −camber_out, §4.5).
-    fn new(params: &Self::Params, camber_rad: f64) -> Self;
+    /// Resolves `params[i]` for wheel i with camber γ_i = `camber_rad[i]` (tire-model
+    /// convention, γ > 0 clockwise seen from behind; the vehicle passes −camber_out, §4.5).
+    fn new(params: &[Self::Params; 4], camber_rad: [f64; 4]) -> Self;
 
-    /// (F_x, F_y) [N] in the tire frame for slip κ, slip angle α [rad] (OCD sign: α > 0 when
-    /// the contact patch moves right) and load F_z [N].
-    fn forces(&self, kappa: f64, alpha_rad: f64, fz_n: f64) -> [f64; 2];
+    /// (F_x, F_y) [N] in each tire's frame for slips κ, slip angles α [rad] (OCD sign: α > 0
+    /// when the contact patch moves right) and loads F_z [N], lane i for tire i.
+    fn forces(&self, kappa: F4, alpha_rad: F4, fz_n: F4) -> [F4; 2];
 }
 
-/// One stand-alone evaluation (spec §10.1): `T::new(params, γ).forces(κ, α, F_z)`.
+/// One stand-alone evaluation (spec §10.1): the tire `params` at camber γ, as each of the
+/// four tires of [`TireModel::new`] (so it is the formula the model runs), lane 0 read.
 pub fn evaluate<T: TireModel>(
     params: &T::Params,
     kappa: f64,
@@ -41,7 +45,9 @@ pub fn evaluate<T: TireModel>(
     fz_n: f64,
     camber_rad: f64,
 ) -> [f64; 2] {
-    T::new(params, camber_rad).forces(kappa, alpha_rad, fz_n)
+    let tires = T::new(&std::array::from_fn(|_| params.clone()), [camber_rad; 4]);
+    let [fx, fy] = tires.forces(F4::splat(kappa), F4::splat(alpha_rad), F4::splat(fz_n));
+    [fx.lane(0), fy.lane(0)]
 }
 
 /// The tire model of a parameter file (spec §5, §7.4).
