@@ -80,11 +80,7 @@ pub mod embedded {
 /// h·e₇·f(x₁) ([`embedded::E7`]) for the difference of the fifth- and fourth-order solutions
 /// (so it can evaluate k₇ without touching what the step leaves behind).
 #[inline]
-pub fn dormand_prince_step_with_error<S: OdeState>(
-    x: &mut S,
-    h: f64,
-    f: impl FnMut(&S) -> S,
-) -> S {
+pub fn dormand_prince_step_with_error<S: OdeState>(x: &mut S, h: f64, f: impl FnMut(&S) -> S) -> S {
     use embedded::*;
     let [k1, k3, k4, k5, k6] = stages(x, h, f);
     (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6) * h
