@@ -173,6 +173,27 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
 }
 
 impl<T: TireModel, A: AeroModel> Ocd<T, A> {
+    /// One Dormand–Prince step of size `h` (spec §1.4, §1.5), all of it inlined here.
+    #[inline(always)]
+    fn step_inline(&mut self, h: f64) {
+        let (parts, x, omega_lag, report) = self.parts();
+        dormand_prince_step(x, h, |s| parts.stage(s, omega_lag, report));
+    }
+
+    /// [`Ocd::step_inline`] compiled for AVX2: the same operations (the lanes' SSE2 ones
+    /// VEX-encoded, with three operands instead of a copy first; no FMA, which would
+    /// change the bits), so the same results as the SSE2 build, in fewer instructions.
+    ///
+    /// # Safety
+    /// The CPU must support AVX and AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,avx2")]
+    unsafe fn step_avx(&mut self, h: f64) {
+        // The closure is this function's own, so it is compiled with its features.
+        let (parts, x, omega_lag, report) = self.parts();
+        dormand_prince_step(x, h, |s| parts.stage(s, omega_lag, report));
+    }
+
     /// What a step reads and writes: the evaluation's parts, the state, the wheel-speed lag
     /// and the report.
     fn parts(&mut self) -> (Parts<'_, T, A>, &mut State, &mut [f64; 4], &mut Report) {
@@ -301,8 +322,13 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
 
     /// One Dormand–Prince step of size `h` (spec §1.4, §1.5).
     fn step(&mut self, h: f64) {
-        let (parts, x, omega_lag, report) = self.parts();
-        dormand_prince_step(x, h, |s| parts.stage(s, omega_lag, report));
+        #[cfg(target_arch = "x86_64")]
+        if avx::available() {
+            // SAFETY: the CPU has AVX and AVX2 (checked at run time).
+            unsafe { self.step_avx(h) };
+            return;
+        }
+        self.step_inline(h);
     }
 
     /// The step with its embedded error estimate: k₇ = f(x₁) is evaluated on a copy of the
@@ -380,6 +406,71 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
             a_x_mps2: d.a_x_mps2,
             a_y_mps2: d.a_y_mps2,
             yaw_rate_radps: d.yaw_rate_radps,
+        }
+    }
+}
+
+/// Whether the CPU runs [`Ocd`]'s AVX2 step (detected once; `std` caches it).
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    /// AVX and AVX2 are available.
+    #[inline]
+    pub fn available() -> bool {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+    use crate::model::ocd::{build, OcdVisitor};
+
+    /// Steps every built-in parameter set both ways, from S1-like driving (spec §10.3) with
+    /// the start-up transient, and compares the states bit for bit (NaN with NaN: LINEAR
+    /// diverges, and a NaN's payload is not a result).
+    struct SameBits;
+
+    impl OcdVisitor for SameBits {
+        type Output = ();
+        fn visit<T: TireModel, A: AeroModel>(self, mut a: Ocd<T, A>) {
+            a.reset(&InitialState {
+                v_x_mps: 20.0,
+                wheel_speed_radps: [20.0 / 0.3; 4],
+            });
+            a.set_inputs(&Inputs {
+                steering_rad: 0.05,
+                wheel_torque_nm: [0.0, 0.0, 150.0, 150.0],
+                ..Inputs::default()
+            });
+            let mut b = a.clone();
+            for n in 0..1500 {
+                a.step_inline(4e-4);
+                // SAFETY: only with AVX2 present.
+                unsafe { b.step_avx(4e-4) };
+                let differ: Vec<usize> = (0..super::super::state::N)
+                    .filter(|&i| {
+                        let (p, q) = (a.x[i], b.x[i]);
+                        p.to_bits() != q.to_bits() && !(p.is_nan() && q.is_nan())
+                    })
+                    .collect();
+                assert!(
+                    differ.is_empty(),
+                    "step {n}: states {differ:?}: {:?} {:?}",
+                    a.x[differ[0]],
+                    b.x[differ[0]]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_avx2_step_is_the_sse2_steps_bits() {
+        if !avx::available() {
+            return;
+        }
+        for name in crate::model::ocd::BUILTIN_NAMES {
+            let params = OcdParams::builtin(name).unwrap();
+            build(&params, SameBits).unwrap();
         }
     }
 }

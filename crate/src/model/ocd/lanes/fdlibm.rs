@@ -69,17 +69,18 @@ pub fn atan(x: F4) -> F4 {
     let i3 = a.ge(k(bound(0x4003_8000))); // 39/16
                                           // |x| ≥ 2⁶⁶ gives atan(∞)hi either way; the cap keeps 0·|x| finite for |x| = ∞.
     let ac = a.min(k(bound(0x4410_0000)));
-    // The constant of each lane's interval.
-    let pick = |of: [f64; 5]| {
-        let v = F4::select(i0, k(of[1]), k(of[0]));
-        let v = F4::select(i1, k(of[2]), v);
-        let v = F4::select(i2, k(of[3]), v);
-        F4::select(i3, k(of[4]), v)
+    // Each lane's interval as 0/1 and its constants: m and c are small sums of those (exact),
+    // hi and lo one masked constant each (the intervals are disjoint).
+    let one = |m: M4| m.keep(k(1.0));
+    let (b0, b1, b2, b3) = (one(i0), one(i1), one(i2), one(i3));
+    let m = 1.0 + (b0 - b1) - b3;
+    let c = b0 + (b2 - b3) * 0.5;
+    let (e0, e1, e2) = (i0 & !i1, i1 & !i2, i2 & !i3);
+    let pick = |of: [f64; 4]| {
+        e0.keep(k(of[0])) | e1.keep(k(of[1])) | e2.keep(k(of[2])) | i3.keep(k(of[3]))
     };
-    let m = pick([1.0, 2.0, 1.0, 1.0, 0.0]);
-    let c = pick([0.0, 1.0, 1.0, 1.5, 1.0]);
-    let hi = pick([0.0, ATANHI[0], ATANHI[1], ATANHI[2], ATANHI[3]]);
-    let lo = pick([0.0, ATANLO[0], ATANLO[1], ATANLO[2], ATANLO[3]]);
+    let hi = pick(ATANHI);
+    let lo = pick(ATANLO);
     let t = (m * ac - c) / (c * ac + m);
     let z = t * t;
     let w = z * z;
@@ -156,24 +157,17 @@ fn reduce(x: F4) -> Reduced {
     }
 }
 
-/// fdlibm's `__sin(x, y, 1)`.
+/// fdlibm's `__sin(x, y, 1)` and `__sin(x, 0, 0)` (the latter for |x| ≤ π/4 unreduced, y = 0,
+/// and x itself below 2⁻²⁶ as `sin` has it), sharing their polynomial.
 #[inline(always)]
-fn k_sin(x: F4, y: F4) -> F4 {
+fn k_sin(x: F4, y: F4) -> (F4, F4) {
     let z = x * x;
     let w = z * z;
     let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
     let v = z * x;
-    x - ((z * (0.5 * y - v * r) - y) - v * S1)
-}
-
-/// fdlibm's `__sin(x, 0, 0)` (|x| ≤ π/4, unreduced), x itself below 2⁻²⁶ as `sin` has it.
-#[inline(always)]
-fn k_sin0(x: F4) -> F4 {
-    let z = x * x;
-    let w = z * z;
-    let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-    let v = z * x;
-    F4::select(x.abs().lt(k(bound(0x3e50_0000))), x, x + v * (S1 + z * r))
+    let reduced = x - ((z * (0.5 * y - v * r) - y) - v * S1);
+    let unreduced = F4::select(x.abs().lt(k(bound(0x3e50_0000))), x, x + v * (S1 + z * r));
+    (reduced, unreduced)
 }
 
 /// fdlibm's `__cos(x, y)` (for |x| ≤ π/4 unreduced it is `cos` itself, y = 0).
@@ -206,9 +200,11 @@ fn patch(out: F4, x: F4, fallback: M4, f: fn(f64) -> f64) -> F4 {
 #[inline(always)]
 pub fn sin(x: F4) -> F4 {
     let q = reduce(x);
-    let v = F4::select(q.odd, k_cos(q.y0, q.y1), k_sin(q.y0, q.y1));
+    // On the small lanes y₀ = x and y₁ = 0.
+    let (s, s0) = k_sin(q.y0, q.y1);
+    let v = F4::select(q.odd, k_cos(q.y0, q.y1), s);
     let v = F4::select(q.upper, -v, v);
-    let v = F4::select(q.small, k_sin0(x), v);
+    let v = F4::select(q.small, s0, v);
     patch(v, x, q.fallback, ::libm::sin)
 }
 
@@ -216,7 +212,7 @@ pub fn sin(x: F4) -> F4 {
 #[inline(always)]
 pub fn cos(x: F4) -> F4 {
     let q = reduce(x);
-    let v = F4::select(q.odd, k_sin(q.y0, q.y1), k_cos(q.y0, q.y1));
+    let v = F4::select(q.odd, k_sin(q.y0, q.y1).0, k_cos(q.y0, q.y1));
     // Negative in quadrants 1 and 2: odd xor upper.
     let negative = (q.odd & !q.upper) | (!q.odd & q.upper);
     let v = F4::select(negative, -v, v);

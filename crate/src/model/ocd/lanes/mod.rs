@@ -9,8 +9,9 @@
 //! signed-zero rules differ between targets), so a lane's result is the bits of the scalar
 //! code on that lane on every target. Branches that would differ between lanes are selects.
 //! [`fdlibm`] holds the transcendental functions over four lanes, bit-identical to the
-//! `libm` crate's.
+//! `libm` crate's; [`bounded`] a cheaper sin and cos for |x| ≤ π.
 
+pub mod bounded;
 pub mod fdlibm;
 
 use std::ops::{Add, BitAnd, Div, Mul, Neg, Not, Sub};
@@ -106,6 +107,12 @@ impl F4 {
         M4(self.0.simd_lt(o.0))
     }
 
+    /// x ≤ o.
+    #[inline(always)]
+    pub fn le(self, o: Self) -> M4 {
+        M4(self.0.simd_le(o.0))
+    }
+
     /// x ≥ o.
     #[inline(always)]
     pub fn ge(self, o: Self) -> M4 {
@@ -171,6 +178,23 @@ impl M4 {
     pub fn to_array(self) -> [bool; 4] {
         let a = self.0.to_bits().to_array();
         [a[0] != 0, a[1] != 0, a[2] != 0, a[3] != 0]
+    }
+}
+
+impl M4 {
+    /// `v` on the lanes that hold, +0 on the others.
+    #[inline(always)]
+    pub fn keep(self, v: F4) -> F4 {
+        F4(self.0 & v.0)
+    }
+}
+
+/// Bitwise or: merges values kept on disjoint lanes ([`M4::keep`]).
+impl std::ops::BitOr for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn bitor(self, o: F4) -> F4 {
+        F4(self.0 | o.0)
     }
 }
 

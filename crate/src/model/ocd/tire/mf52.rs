@@ -20,6 +20,8 @@ use crate::model::ocd::lanes::{F4, M4};
 pub struct Mf52Tire {
     /// F'_z0 = LFZO·FNOMIN [N].
     fz0_n: F4,
+    /// 1/F'_z0 [1/N].
+    inv_fz0: F4,
     /// sin γ.
     gs: F4,
 
@@ -61,8 +63,8 @@ pub struct Mf52Tire {
     lvy_lmuy: F4,
     /// PKY1·F'_z0·(1 − PKY3|γ*|).
     ky_peak_n: F4,
-    /// (PKY2 + PKY5 γ*²)·F'_z0 [N].
-    ky_load_n: F4,
+    /// 1/((PKY2 + PKY5 γ*²)·F'_z0) [1/N].
+    inv_ky_load: F4,
     pky4_shape: ShapeFactor,
     lky: F4,
     phy1: F4,
@@ -116,10 +118,11 @@ pub struct Mf52Tire {
     rhy2: F4,
 }
 
-/// g(B, C, E; u) = cos(C atan(B u − E(B u − atan B u))) (spec §5.4).
+/// g(B, C, E; u₁)/g(B, C, E; u₂), g(B, C, E; u) = cos(C atan(B u − E(B u − atan B u)))
+/// (spec §5.4).
 #[inline(always)]
-fn weight(b: F4, c: ShapeFactor, e: F4, u: F4) -> F4 {
-    c.cos_c_atan(argument(b, e, u))
+fn weight_ratio(b: F4, c: ShapeFactor, e: F4, u1: F4, u2: F4) -> F4 {
+    c.cos_c_atan_ratio(argument(b, e, u1), argument(b, e, u2))
 }
 
 impl TireModel for Mf52Tire {
@@ -137,6 +140,7 @@ impl TireModel for Mf52Tire {
         let g2 = gs * gs;
         Self {
             fz0_n: fz0,
+            inv_fz0: 1.0 / fz0,
             gs,
             phx1: w!(phx1),
             phx2: w!(phx2),
@@ -168,7 +172,7 @@ impl TireModel for Mf52Tire {
             pvy2: w!(pvy2),
             lvy_lmuy: w!(lvy) * w!(lmuy),
             ky_peak_n: w!(pky1) * fz0 * (1.0 - w!(pky3) * gs.abs()),
-            ky_load_n: (w!(pky2) + w!(pky5) * g2) * fz0,
+            inv_ky_load: 1.0 / ((w!(pky2) + w!(pky5) * g2) * fz0),
             pky4_shape: ShapeFactor::new(w!(pky4)),
             lky: w!(lky),
             phy1: w!(phy1),
@@ -214,7 +218,7 @@ impl TireModel for Mf52Tire {
     fn forces(&self, kappa: F4, alpha_rad: F4, fz: F4) -> [F4; 2] {
         // OCD → MF slip-angle sign.
         let alpha = -alpha_rad;
-        let dfz = (fz - self.fz0_n) / self.fz0_n;
+        let dfz = (fz - self.fz0_n) * self.inv_fz0;
 
         // Pure longitudinal slip.
         let s_hx = (self.phx1 + self.phx2 * dfz) * self.lhx;
@@ -232,7 +236,7 @@ impl TireModel for Mf52Tire {
         let k_yg0 = fz * (self.pky6 + self.pky7 * dfz) * self.lkyg;
         let s_vyg = fz * (self.pvy3 + self.pvy4 * dfz) * self.svyg_scale;
         let s_vy = fz * (self.pvy1 + self.pvy2 * dfz) * self.lvy_lmuy + s_vyg;
-        let k_y = self.ky_peak_n * self.pky4_shape.sin_c_atan(fz / self.ky_load_n) * self.lky;
+        let k_y = self.ky_peak_n * self.pky4_shape.sin_c_atan(fz * self.inv_ky_load) * self.lky;
         let s_hy = (self.phy1 + self.phy2 * dfz) * self.lhy + (k_yg0 * self.gs - s_vyg) / k_y;
         let alpha_y = alpha + s_hy;
         let d_y = (self.pdy1 + self.pdy2 * dfz) * self.dy_scale * fz;
@@ -245,8 +249,7 @@ impl TireModel for Mf52Tire {
         // Combined slip, longitudinal (raw κ).
         let b_xa = self.bxa_base * cos_atan(self.rbx2 * kappa);
         let e_xa = self.rex1 + self.rex2 * dfz;
-        let g_x = weight(b_xa, self.cxa_shape, e_xa, alpha + self.rhx1)
-            / weight(b_xa, self.cxa_shape, e_xa, self.rhx1);
+        let g_x = weight_ratio(b_xa, self.cxa_shape, e_xa, alpha + self.rhx1, self.rhx1);
         let f_x = g_x * f_x0;
 
         // Combined slip, lateral.
@@ -265,8 +268,7 @@ impl TireModel for Mf52Tire {
         let b_yk = self.byk_base * cos_atan(self.rby2 * (alpha - self.rby3));
         let e_yk = self.rey1 + self.rey2 * dfz;
         let s_hyk = self.rhy1 + self.rhy2 * dfz;
-        let g_y = weight(b_yk, self.cyk_shape, e_yk, kappa + s_hyk)
-            / weight(b_yk, self.cyk_shape, e_yk, s_hyk);
+        let g_y = weight_ratio(b_yk, self.cyk_shape, e_yk, kappa + s_hyk, s_hyk);
         let f_y = g_y * f_y0 + s_vyk;
 
         [f_x, f_y]
