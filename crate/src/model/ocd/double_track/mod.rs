@@ -137,9 +137,8 @@ impl<T: TireModel, A: AeroModel> DoubleTrack<T, A> {
         let speed = v_tx.abs().clamp(10.0, 100.0);
         let kappa = lanes(KAPPA);
         let alpha = lanes(ALPHA);
-        // (target − state)/T with T_x = 0.3/speed, T_y = 0.2/speed.
-        let kappa_dot = (kappa_target - kappa) * (speed / 0.3);
-        let alpha_dot = (alpha_target - alpha) * (speed / 0.2);
+        let kappa_dot = (kappa_target - kappa) / (0.3 / speed);
+        let alpha_dot = (alpha_target - alpha) / (0.2 / speed);
 
         // §4.4 tire springs.
         let f_ts = (F4::new(c.tire_stiffness_npm) * (lanes(ZW) - F4::new(c.tire_static_m)))

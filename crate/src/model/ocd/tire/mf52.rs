@@ -5,9 +5,11 @@
 //! computed once in [`Mf52Tire::new`], one lane per wheel. Per call there remain: one `exp`,
 //! three calls each for the pure F_x0 and F_y0, and the combined-slip weights, which take
 //! `atan` + `cos` per g(·) unless C = 1 or 2 and E = 0 (then they are algebraic, see
-//! [`super::magic`]). K_y is algebraic for PKY4 = 2, and S_Vyκ is skipped when RVY6 = 0 (it
-//! is then 0). Each transcendental is one call over the four lanes
-//! ([`crate::model::ocd::lanes::fdlibm`], `libm`'s bits).
+//! [`super::magic`]; the two g of a weight ratio are one fraction). K_y is algebraic for
+//! PKY4 = 2, and S_Vyκ is skipped when RVY6 = 0 (it is then 0); 1/F'_z0 is a product.
+//! Each transcendental is one call over the four lanes: atan and exp `libm`'s bits
+//! ([`crate::model::ocd::lanes::fdlibm`]), sin and cos of C·atan within 2 ulp of them for
+//! |C| ≤ 2 ([`crate::model::ocd::lanes::bounded`]).
 
 use super::magic::{argument, cos_atan, ShapeFactor};
 pub use super::mf52_params::Mf52Params;
