@@ -7,7 +7,7 @@
 //! them on rayon's pool (the CLI, Python, the page's threaded build), the page's
 //! single-threaded build runs a few at a time between messages. A job can run a [`Part`] of
 //! the grid, a [`Shard`] or a set of (g̃, μ, v) slices; the parts' results ([`PartResult`])
-//! [`merge`] into the bytes of the whole sweep, since every run (and every slice's
+//! [`merge`](super::merge()) into the bytes of the whole sweep, since every run (and every slice's
 //! refinement) is independent of the others.
 //!
 //! The job knows nothing of files: writing results is `export`'s.
@@ -17,205 +17,14 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
+use super::merge::{generator, PartResult};
+use super::part::{by_expected_cost, Members, Part, Shard};
 use super::{Hooks, Prepared, Refinement, SweepResult};
 use crate::error::{Error, Result};
 use crate::maneuver::{RunResult, Target, TimeSeries};
-use crate::setup::{GridValues, Setup};
-
-/// The I-th of N deterministic parts of a grid (1-based, `I/N` on the command line).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct Shard {
-    /// Which part, 1 ≤ index ≤ count.
-    pub index: usize,
-    /// Number of parts, ≥ 1.
-    pub count: usize,
-}
-
-impl Shard {
-    /// The whole grid as one part.
-    pub const WHOLE: Shard = Shard { index: 1, count: 1 };
-
-    /// Checks 1 ≤ `index` ≤ `count`.
-    pub fn new(index: usize, count: usize) -> Result<Self> {
-        if count == 0 || index == 0 || index > count {
-            return Err(Error::invalid(
-                "shard",
-                format!("{index}/{count}"),
-                "I/N with 1 ≤ I ≤ N (the I-th of N parts, counted from 1)",
-            ));
-        }
-        Ok(Shard { index, count })
-    }
-}
-
-impl std::str::FromStr for Shard {
-    type Err = Error;
-
-    /// Reads `I/N`.
-    fn from_str(text: &str) -> Result<Self> {
-        let bad = || {
-            Error::invalid(
-                "shard",
-                format!("{text:?}"),
-                "I/N with whole numbers 1 ≤ I ≤ N, e.g. 2/8",
-            )
-        };
-        let (i, n) = text.trim().split_once('/').ok_or_else(bad)?;
-        let i = i.trim().parse().map_err(|_| bad())?;
-        let n = n.trim().parse().map_err(|_| bad())?;
-        Shard::new(i, n)
-    }
-}
-
-impl std::fmt::Display for Shard {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}/{}", self.index, self.count)
-    }
-}
-
-/// Which part of the grid a job runs.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Part {
-    /// Every run.
-    Whole,
-    /// A [`Shard`]: of the grid's points for a cube, of its (g̃, μ, v) slices for an
-    /// adaptive sweep (whose refinement needs whole slices); balanced by expected cost.
-    Shard(Shard),
-    /// These (g̃, μ, v) slices (indices in grid order, see [`GridValues::slice_target`]).
-    Slices(Vec<usize>),
-}
-
-/// What a part runs: grid points of a cube, or whole slices of an adaptive sweep.
-#[derive(Clone, Debug, PartialEq, Eq)]
-enum Members {
-    /// Grid indices, increasing.
-    Points(Vec<usize>),
-    /// Slice indices, increasing.
-    Slices(Vec<usize>),
-}
-
-/// The expected cost order of a cube's points: longest first. Small |a_x| at high speed has
-/// the largest a_y and so the longest ramp; ties keep grid order.
-fn by_expected_cost(grid: &GridValues, indices: &mut [usize]) {
-    indices.sort_by(|&a, &b| {
-        let (ta, tb) = (grid.target(a), grid.target(b));
-        ta.ax_mps2
-            .abs()
-            .total_cmp(&tb.ax_mps2.abs())
-            .then(tb.v_mps.total_cmp(&ta.v_mps))
-            .then(a.cmp(&b))
-    });
-}
-
-/// Deals `items` (in the order given, most expensive first) to `count` parts like cards,
-/// back and forth (1, 2, …, N, N, …, 2, 1, 1, 2, …), so every part gets its share of the
-/// long and the short ones; returns part `index` (0-based), increasing.
-fn deal(items: &[usize], index: usize, count: usize) -> Vec<usize> {
-    let mut mine: Vec<usize> = items
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| {
-            let (round, seat) = (k / count, k % count);
-            let part = if round % 2 == 0 {
-                seat
-            } else {
-                count - 1 - seat
-            };
-            part == index
-        })
-        .map(|(_, &i)| i)
-        .collect();
-    mine.sort_unstable();
-    mine
-}
-
-impl Members {
-    fn of(setup: &Setup, grid: &GridValues, part: &Part) -> Result<Self> {
-        let adaptive = setup.grid.ax_adaptive_tol_mps2 > 0.0;
-        let n_slices = grid.slices();
-        match part {
-            Part::Whole if adaptive => Ok(Members::Slices((0..n_slices).collect())),
-            Part::Whole => Ok(Members::Points((0..grid.len()).collect())),
-            &Part::Shard(Shard { index, count }) => {
-                Shard::new(index, count)?;
-                if adaptive {
-                    if count > n_slices {
-                        return Err(Error::invalid(
-                            "shard",
-                            format!("{index}/{count}"),
-                            format!(
-                                "an adaptive sweep is sharded by whole (g̃, μ, v) slices, and \
-                                 this grid has {n_slices}: at most {n_slices} shards"
-                            ),
-                        ));
-                    }
-                    // Faster slices first (longer ramps), then grid order.
-                    let mut slices: Vec<usize> = (0..n_slices).collect();
-                    slices.sort_by(|&a, &b| {
-                        let (ta, tb) = (grid.slice_target(a, 0.0), grid.slice_target(b, 0.0));
-                        tb.v_mps.total_cmp(&ta.v_mps).then(a.cmp(&b))
-                    });
-                    Ok(Members::Slices(deal(&slices, index - 1, count)))
-                } else {
-                    if count > grid.len() {
-                        return Err(Error::invalid(
-                            "shard",
-                            format!("{index}/{count}"),
-                            format!("at most one shard per run: this grid has {}", grid.len()),
-                        ));
-                    }
-                    let mut points: Vec<usize> = (0..grid.len()).collect();
-                    by_expected_cost(grid, &mut points);
-                    Ok(Members::Points(deal(&points, index - 1, count)))
-                }
-            }
-            Part::Slices(slices) => {
-                let mut sorted = slices.clone();
-                sorted.sort_unstable();
-                sorted.dedup();
-                if sorted.is_empty() || sorted.len() != slices.len() {
-                    return Err(Error::invalid(
-                        "slices",
-                        format!("{slices:?}"),
-                        "a non-empty list of distinct slice indices",
-                    ));
-                }
-                if let Some(&bad) = sorted.iter().find(|&&s| s >= n_slices) {
-                    return Err(Error::invalid(
-                        "slices",
-                        bad,
-                        format!("slice indices of this grid are 0 to {}", n_slices - 1),
-                    ));
-                }
-                if adaptive {
-                    Ok(Members::Slices(sorted))
-                } else {
-                    let n_ax = grid.ax.len();
-                    Ok(Members::Points(
-                        sorted
-                            .iter()
-                            .flat_map(|s| s * n_ax..(s + 1) * n_ax)
-                            .collect(),
-                    ))
-                }
-            }
-        }
-    }
-
-    /// The cube's grid indices of this part, increasing.
-    fn points(&self, grid: &GridValues) -> Vec<usize> {
-        match self {
-            Members::Points(p) => p.clone(),
-            Members::Slices(s) => {
-                let n_ax = grid.ax.len();
-                s.iter().flat_map(|s| s * n_ax..(s + 1) * n_ax).collect()
-            }
-        }
-    }
-}
+use crate::setup::Setup;
 
 /// One run to do: its number in the job, its target, and whether it is an adaptive probe.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -421,7 +230,7 @@ impl Job {
         })
     }
 
-    /// The finished part as a [`PartResult`], for [`merge`].
+    /// The finished part as a [`PartResult`], for [`merge`](super::merge()).
     pub fn part_result(&self) -> Result<PartResult> {
         self.part_result_of(self.runs()?.to_vec())
     }
@@ -593,168 +402,6 @@ pub fn drive(job: &Mutex<Job>, hooks: &Hooks) -> Result<()> {
     Ok(())
 }
 
-fn generator() -> String {
-    format!("gggv {}", env!("CARGO_PKG_VERSION"))
-}
-
-/// The finished runs of one shard of a sweep, as [`merge`] joins them.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PartResult {
-    /// The program that ran it (`gggv 0.1.0`): parts of different versions are not merged.
-    pub generator: String,
-    /// The whole sweep's setup.
-    pub setup: Setup,
-    /// Which part.
-    pub shard: Shard,
-    /// The part's runs in result order (grid order for a cube; for an adaptive sweep slice
-    /// after slice, sorted by a_x).
-    pub runs: Vec<RunResult>,
-}
-
-/// Joins the results of every shard of one sweep into the whole sweep's result: the same
-/// runs, in the same order, as the unsharded sweep. Refuses parts of different setups or
-/// versions, and missing or doubled shards, naming them.
-pub fn merge(parts: Vec<PartResult>) -> Result<SweepResult> {
-    let refuse = |message: String| Error::Merge { message };
-    let first = parts
-        .first()
-        .ok_or_else(|| refuse("no parts were given".into()))?;
-    let count = first.shard.count;
-    for p in &parts {
-        if p.generator != first.generator {
-            return Err(refuse(format!(
-                "shard {} was made by {} and shard {} by {}: merge parts of one version",
-                p.shard, p.generator, first.shard, first.generator
-            )));
-        }
-        if p.setup != first.setup {
-            return Err(refuse(format!(
-                "shard {} has a different setup than shard {} ({}): merge the parts of one sweep",
-                p.shard,
-                first.shard,
-                setup_difference(&first.setup, &p.setup)
-            )));
-        }
-        if p.shard.count != count {
-            return Err(refuse(format!(
-                "shard {} and shard {} split the grid differently: merge the N parts of one \
-                 --shard I/N sweep",
-                first.shard, p.shard
-            )));
-        }
-        Shard::new(p.shard.index, p.shard.count)?;
-    }
-    let mut seen = vec![0usize; count];
-    for p in &parts {
-        seen[p.shard.index - 1] += 1;
-    }
-    let doubled: Vec<String> = (0..count)
-        .filter(|&i| seen[i] > 1)
-        .map(|i| format!("{}/{count}", i + 1))
-        .collect();
-    if !doubled.is_empty() {
-        return Err(refuse(format!(
-            "shard {} given more than once",
-            doubled.join(", ")
-        )));
-    }
-    let missing: Vec<String> = (0..count)
-        .filter(|&i| seen[i] == 0)
-        .map(|i| format!("{}/{count}", i + 1))
-        .collect();
-    if !missing.is_empty() {
-        return Err(refuse(format!(
-            "shard {} missing ({} of {count} given)",
-            missing.join(", "),
-            parts.len()
-        )));
-    }
-    let setup = first.setup.clone();
-    setup.validate()?;
-    let grid = setup.grid.values()?;
-    let mut parts = parts;
-    parts.sort_by_key(|p| p.shard.index);
-    let runs = match Members::of(&setup, &grid, &Part::Whole)? {
-        Members::Points(_) => {
-            let mut runs: Vec<Option<RunResult>> = vec![None; grid.len()];
-            for p in parts {
-                let Members::Points(points) = Members::of(&setup, &grid, &Part::Shard(p.shard))?
-                else {
-                    unreachable!("a cube's shards are points")
-                };
-                if points.len() != p.runs.len() {
-                    return Err(refuse(format!(
-                        "shard {} has {} runs where it should have {}",
-                        p.shard,
-                        p.runs.len(),
-                        points.len()
-                    )));
-                }
-                for (i, r) in points.into_iter().zip(p.runs) {
-                    if r.target != grid.target(i) {
-                        return Err(refuse(format!(
-                            "shard {} has a run at {:?} where the grid has {:?}",
-                            p.shard,
-                            r.target,
-                            grid.target(i)
-                        )));
-                    }
-                    runs[i] = Some(r);
-                }
-            }
-            runs.into_iter()
-                .map(|r| r.expect("every point is in one shard"))
-                .collect()
-        }
-        Members::Slices(_) => {
-            let mut slices: Vec<Option<Vec<RunResult>>> = vec![None; grid.slices()];
-            for p in parts {
-                let Members::Slices(mine) = Members::of(&setup, &grid, &Part::Shard(p.shard))?
-                else {
-                    unreachable!("an adaptive sweep's shards are slices")
-                };
-                let mut runs = p.runs.into_iter().peekable();
-                for s in mine {
-                    let key = grid.slice_target(s, 0.0);
-                    let mut slice = Vec::new();
-                    while let Some(r) = runs.next_if(|r| {
-                        let t = &r.target;
-                        (t.gz_mps2, t.mu, t.v_mps) == (key.gz_mps2, key.mu, key.v_mps)
-                    }) {
-                        slice.push(r);
-                    }
-                    slices[s] = Some(slice);
-                }
-                if let Some(r) = runs.next() {
-                    return Err(refuse(format!(
-                        "shard {} has a run at {:?} outside its slices, or out of order",
-                        p.shard, r.target
-                    )));
-                }
-            }
-            slices
-                .into_iter()
-                .flat_map(|s| s.expect("every slice is in one shard"))
-                .collect()
-        }
-    };
-    let result = SweepResult { setup, grid, runs };
-    // The same check an export makes: one run per point, or sorted, complete slices.
-    result.slice_ranges()?;
-    Ok(result)
-}
-
-/// The first setting in which two setups differ, by its key ([`crate::setup::differences`]).
-fn setup_difference(a: &Setup, b: &Setup) -> String {
-    match crate::setup::differences(a, b) {
-        Ok(d) => d.first().map_or_else(
-            || "a difference below JSON's precision".into(),
-            |d| format!("{}: {} vs {}", d.key, d.a, d.b),
-        ),
-        Err(e) => e.to_string(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -851,28 +498,5 @@ mod tests {
             super::super::run(&setup("{}"), &hooks).unwrap_err(),
             Error::Cancelled
         );
-    }
-
-    #[test]
-    fn shards_parse_and_refuse() {
-        assert_eq!("2/8".parse::<Shard>().unwrap(), Shard::new(2, 8).unwrap());
-        assert_eq!(" 1 / 1 ".parse::<Shard>().unwrap(), Shard::WHOLE);
-        for bad in ["0/2", "3/2", "1/0", "a/2", "2", "-1/2", ""] {
-            let e = bad.parse::<Shard>().unwrap_err().to_string();
-            assert!(e.starts_with("invalid shard") && e.contains("I/N"), "{e}");
-        }
-        assert_eq!(Shard::new(3, 7).unwrap().to_string(), "3/7");
-    }
-
-    /// Dealing back and forth gives every part the same number of items, ±1, and each item
-    /// to one part.
-    #[test]
-    fn dealing_covers_every_item_once() {
-        let items: Vec<usize> = (0..23).collect();
-        let mut all: Vec<usize> = (0..5).flat_map(|p| deal(&items, p, 5)).collect();
-        all.sort_unstable();
-        assert_eq!(all, items);
-        assert!((0..5).all(|p| (4..=5).contains(&deal(&items, p, 5).len())));
-        assert_eq!(deal(&[9, 8, 7, 6], 0, 2), vec![6, 9]);
     }
 }

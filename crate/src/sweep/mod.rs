@@ -22,12 +22,16 @@
 //! sorted by a_x within a slice ([`SweepResult::slice_ranges`]).
 
 mod job;
+mod merge;
+mod part;
 mod refine;
 
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 
-pub use job::{drive, merge, Job, Part, PartResult, Progress, Shard, Task};
+pub use job::{drive, Job, Progress, Task};
+pub use merge::{merge, PartResult};
+pub use part::{Part, Shard};
 pub use refine::Refinement;
 use serde::{Deserialize, Serialize};
 
