@@ -28,8 +28,8 @@ pub struct M4(f64x4);
 impl F4 {
     /// The lanes `v`.
     #[inline(always)]
-    pub const fn new(v: [f64; 4]) -> Self {
-        Self(f64x4::new(v))
+    pub fn new(v: [f64; 4]) -> Self {
+        Self(f64x4::from(v))
     }
 
     /// Every lane `v`.
@@ -158,7 +158,7 @@ impl M4 {
     /// The lanes `m`.
     pub fn new(m: [bool; 4]) -> Self {
         let all = f64::from_bits(u64::MAX);
-        Self(f64x4::new(m.map(|b| if b { all } else { 0.0 })))
+        Self(f64x4::from(m.map(|b| if b { all } else { 0.0 })))
     }
 
     /// Whether any lane holds.
