@@ -6,22 +6,15 @@
 //! divided by `STEPS` is the time per step.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use gggv::model::ocd::scenario::start_s1;
 use gggv::model::ocd::{OcdModel, BUILTIN_NAMES};
-use gggv::model::{InitialState, Inputs, VehicleModel};
+use gggv::model::VehicleModel;
 
 const STEPS: u64 = 1250;
 
 fn s1_model(name: &str) -> OcdModel {
     let mut m = OcdModel::builtin(name).expect("built-in parameter set");
-    m.reset(&InitialState {
-        v_x_mps: 20.0,
-        wheel_speed_radps: [20.0 / 0.3; 4],
-    });
-    m.set_inputs(&Inputs {
-        steering_rad: 0.05,
-        wheel_torque_nm: [0.0, 0.0, 150.0, 150.0],
-        ..Inputs::default()
-    });
+    start_s1(&mut m, 150.0, 0.05);
     m
 }
 

@@ -1,6 +1,7 @@
 //! Behaviour of the composed OCD model beyond the spec's reference scenarios: reset outputs,
 //! the RIDE_HEIGHT aero path, external influences.
 
+use gggv::model::ocd::scenario::start_s1;
 use gggv::model::ocd::state::*;
 use gggv::model::ocd::{ExternalInfluences, OcdModel, OcdParams};
 use gggv::model::{InitialState, Inputs, Outputs, VehicleModel};
@@ -8,15 +9,7 @@ use gggv::model::{InitialState, Inputs, Outputs, VehicleModel};
 const H: f64 = 0.0008;
 
 fn s1(model: &mut OcdModel) {
-    model.reset(&InitialState {
-        v_x_mps: 20.0,
-        wheel_speed_radps: [20.0 / 0.3; 4],
-    });
-    model.set_inputs(&Inputs {
-        steering_rad: 0.05,
-        wheel_torque_nm: [0.0, 0.0, 150.0, 150.0],
-        ..Inputs::default()
-    });
+    start_s1(model, 150.0, 0.05);
 }
 
 #[test]

@@ -2,9 +2,10 @@
 //!
 //! Tolerance: 1e-9 relative, or 1e-12 absolute where the value is ~0.
 
+use gggv::model::ocd::scenario::start_s1;
 use gggv::model::ocd::state::*;
 use gggv::model::ocd::OcdModel;
-use gggv::model::{InitialState, Inputs, VehicleModel};
+use gggv::model::{InitialState, VehicleModel};
 
 const H: f64 = 0.0008;
 
@@ -40,18 +41,10 @@ fn compare(got: f64, want: f64) -> (f64, bool) {
     (rel, rel <= 1e-9 || abs <= 1e-12)
 }
 
-/// S1/S2 start: v_x = 20 m/s, all ω = 20/0.3, everything else 0.
+/// The built-in `name` at the S1/S2 start ([`start_s1`]).
 fn start(name: &str, torque_rear: f64, steer: f64) -> OcdModel {
     let mut m = OcdModel::builtin(name).unwrap();
-    m.reset(&InitialState {
-        v_x_mps: 20.0,
-        wheel_speed_radps: [20.0 / 0.3; 4],
-    });
-    m.set_inputs(&Inputs {
-        steering_rad: steer,
-        wheel_torque_nm: [0.0, 0.0, torque_rear, torque_rear],
-        ..Inputs::default()
-    });
+    start_s1(&mut m, torque_rear, steer);
     m
 }
 

@@ -29,6 +29,7 @@ pub mod lanes;
 mod math;
 mod model;
 pub mod params;
+pub mod scenario;
 pub mod state;
 pub mod steering;
 pub mod table;

@@ -433,15 +433,7 @@ mod tests {
     impl OcdVisitor for SameBits {
         type Output = ();
         fn visit<T: TireModel, A: AeroModel>(self, mut a: Ocd<T, A>) {
-            a.reset(&InitialState {
-                v_x_mps: 20.0,
-                wheel_speed_radps: [20.0 / 0.3; 4],
-            });
-            a.set_inputs(&Inputs {
-                steering_rad: 0.05,
-                wheel_torque_nm: [0.0, 0.0, 150.0, 150.0],
-                ..Inputs::default()
-            });
+            crate::model::ocd::scenario::start_s1(&mut a, 150.0, 0.05);
             let mut b = a.clone();
             for n in 0..1500 {
                 a.step_inline(4e-4);
