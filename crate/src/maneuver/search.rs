@@ -12,6 +12,8 @@
 //! fit agrees with the bottleneck of a car that left, the bracket is narrow enough, or after
 //! `hold.max_holds` holds. The result is the fold of the final holds (`fold::fold_fit`).
 
+use std::borrow::Cow;
+
 use super::drive::Ctx;
 use super::fold::{fold_fit, propose, sqrt_fold, FoldFit};
 use super::hold::{Hold, HoldTest, Verdict};
@@ -123,72 +125,55 @@ struct Start<M> {
     plant: Plant<M>,
 }
 
-/// Runs the search over the ramp's saved states. `delta_end` is the steering angle the ramp
-/// ended at (taken as not steady until a hold says otherwise); `holds_record` receives each
-/// hold's time series.
-pub(super) fn search<M: VehicleModel>(
-    snaps: &[Snapshot<M>],
-    consts: Consts,
+/// Where a search is: the steady holds, the bracket and the fits so far.
+struct Search<M> {
+    /// The steady holds.
+    branch: Branch,
+    /// The smallest not-steady δ (the ramp's end until a hold was not steady).
+    hi: f64,
+    /// Whether `hi` is a hold's.
+    hi_held: bool,
+    /// The smallest δ the car was seen to leave (an undecided hold is not steady, but may
+    /// still lie below the fold).
+    left: f64,
+    /// The bottleneck a_y of the leaving hold at `left`.
+    ghost: Option<f64>,
+    /// The last credible fold fit.
+    last_fit: Option<FoldFit>,
+    /// The steady holds' end states.
+    starts: Vec<Start<M>>,
+    /// The ramp's first saved δ and the δ it ended at.
+    d0: f64,
     delta_end: f64,
-    ramp_ay_vf: f64,
-    cx: &Ctx<'_>,
-    work: &mut Work,
-    mut holds_record: Option<&mut Vec<TimeSeries>>,
-) -> Found {
-    let h = &cx.s.hold;
-    let mut found = Found {
-        holds: Vec::new(),
-        best: None,
-        bracket: (None, None),
-        fold_fit: None,
-        cancelled: false,
-    };
-    if snaps.is_empty() {
-        return found;
-    }
-    // The steady holds, and the smallest not-steady δ.
-    let mut branch = Branch::default();
-    let mut hi = delta_end.max(snaps[snaps.len() - 1].delta);
-    let mut hi_held = false;
-    // The smallest δ the car was seen to leave (an undecided hold is not steady, but may
-    // still lie below the fold).
-    let mut left = f64::INFINITY;
-    let mut last_fit: Option<FoldFit> = None;
-    // The bottleneck a_y of the leaving hold at `left`.
-    let mut ghost: Option<f64> = None;
-    let mut starts: Vec<Start<M>> = Vec::new();
-    let d0 = snaps[0].delta;
+}
 
-    // The first hold: where the ramp's a_y cosβ first reached 90 % of its limit value.
-    let first = snaps
-        .iter()
-        .find(|sn| sn.ay_vf >= 0.9 * ramp_ay_vf)
-        .map_or(0.5 * (d0 + hi), |sn| sn.delta);
-    let mut next = Some(first);
-
-    while let Some(delta) = next.take() {
-        // Enough holds, or none of the first few was steady: the car holds no turn here.
-        let none_steady = branch.tests.is_empty() && found.holds.len() >= NONE_STEADY_HOLDS;
-        if found.holds.len() >= h.max_holds || none_steady {
-            break;
-        }
-        // Start from the end of the steady hold nearest below δ, steering on at the ramp's
-        // rate (so the car moves along its branch as slowly as the ramp did, from a state
-        // on it); before any hold was steady, from the latest ramp state at or below δ.
-        let from_hold = starts
+impl<M: VehicleModel> Search<M> {
+    /// The state a hold of δ starts from, the δ its model is under, the time the steering
+    /// takes to move, and whether the start is steady: the end of the steady hold nearest
+    /// below δ, steering on at the ramp's rate (so the car moves along its branch as slowly
+    /// as the ramp did, from a state on it); before any hold was steady, the latest ramp
+    /// state at or below δ.
+    fn start<'a>(
+        &'a self,
+        delta: f64,
+        snaps: &[Snapshot<M>],
+        consts: Consts,
+        cx: &Ctx<'_>,
+    ) -> (Cow<'a, Plant<M>>, f64, f64, bool) {
+        let move_s = cx.s.hold.move_s;
+        let from_hold = self
+            .starts
             .iter()
             .filter(|st| st.delta <= delta)
             .max_by(|a, b| a.delta.total_cmp(&b.delta));
-        let resumed;
-        let from_steady = from_hold.is_some();
-        let (plant, d_start, move_s) = match from_hold {
+        match from_hold {
             Some(st) => {
                 let slow = if cx.ramp_rate > 0.0 {
                     (delta - st.delta) / cx.ramp_rate
                 } else {
                     0.0
                 };
-                (&st.plant, st.delta, h.move_s.max(slow))
+                (Cow::Borrowed(&st.plant), st.delta, move_s.max(slow), true)
             }
             None => {
                 let snap = snaps
@@ -196,54 +181,50 @@ pub(super) fn search<M: VehicleModel>(
                     .rev()
                     .find(|sn| sn.delta <= delta)
                     .unwrap_or(&snaps[0]);
-                resumed = Plant::resume(&snap.saved, consts);
-                (&resumed, snap.delta, h.move_s)
+                let resumed = Plant::resume(&snap.saved, consts);
+                (Cow::Owned(resumed), snap.delta, move_s, false)
             }
-        };
-        let mut series = holds_record.as_ref().map(|_| TimeSeries::default());
-        let Some((test, end, q)) = hold(
-            plant,
-            d_start,
-            delta,
-            move_s,
-            from_steady,
-            cx,
-            series.as_mut(),
-        ) else {
-            found.cancelled = true;
-            break;
-        };
-        work.model_steps += test.steps;
-        work.periods += end.steps - plant.steps;
-        if let (Some(all), Some(series)) = (holds_record.as_deref_mut(), series) {
-            all.push(series);
         }
-        found.holds.push(test);
+    }
+
+    /// Takes a hold of δ in.
+    fn tell(&mut self, delta: f64, test: HoldTest, end: Plant<M>, q: f64) {
         if test.verdict == Verdict::Steady {
-            branch.add(test, q);
-            found.best = branch.best();
-            starts.push(Start { delta, plant: end });
+            self.branch.add(test, q);
+            self.starts.push(Start { delta, plant: end });
         } else {
-            if delta < hi || !hi_held {
-                hi = delta.min(hi);
-                hi_held = true;
+            if delta < self.hi || !self.hi_held {
+                self.hi = delta.min(self.hi);
+                self.hi_held = true;
             }
-            if test.verdict == Verdict::Leaving && delta < left {
-                left = delta;
-                ghost = test.bottleneck_ay_vf_mps2;
+            if test.verdict == Verdict::Leaving && delta < self.left {
+                self.left = delta;
+                self.ghost = test.bottleneck_ay_vf_mps2;
             }
         }
-        let steady = &branch.steady;
-        let steady_beta = &branch.steady_beta;
+    }
+
+    /// The bracket a check can confirm: the largest steady δ and the smallest δ the car was
+    /// seen to leave (an undecided hold between them is neither).
+    fn bracket(&self) -> (Option<f64>, Option<f64>) {
+        let lo = self.branch.steady.last().map(|p| p.0);
+        (lo, self.left.is_finite().then_some(self.left))
+    }
+
+    /// The next δ to hold after one at `delta`, or `None` when the search is done.
+    fn next(&mut self, delta: f64, cx: &Ctx<'_>) -> Option<f64> {
+        let h = &cx.s.hold;
+        let (hi, d0, ghost) = (self.hi, self.d0, self.ghost);
+        let steady = &self.branch.steady;
         let lo = steady.last().map(|p| p.0);
-        // The bracket a check can confirm: the largest steady δ and the smallest δ the car was
-        // seen to leave (an undecided hold between them is neither).
-        found.bracket = (lo, left.is_finite().then_some(left));
         // The fold through the three steady holds nearest below the smallest δ the car left:
         // the √-law places the next hold and tells when to stop; the result is the final
         // holds' [`fold_fit`].
-        let fit = if hi_held {
-            sqrt_fold(steady_beta, left.min(delta_end.max(hi)))
+        let fit = if self.hi_held {
+            sqrt_fold(
+                &self.branch.steady_beta,
+                self.left.min(self.delta_end.max(hi)),
+            )
         } else {
             None
         };
@@ -254,16 +235,16 @@ pub(super) fn search<M: VehicleModel>(
             f.ay_vf <= best_vf * (1.0 + h.fold_max_share)
                 && ghost.is_none_or(|g| f.ay_vf <= g * (1.0 + h.fit_rel_tol))
         });
-        next = match lo {
+        let last_fit = self.last_fit;
+        let next = match lo {
             // Nothing steady yet: halve the distance to the ramp's first saved state.
             None => {
                 let d = 0.5 * (d0 + hi.min(delta));
                 (d > d0 * (1.0 + h.delta_rel_tol)).then_some(d)
             }
             Some(lo) if hi - lo <= h.delta_rel_tol * hi => None,
-            // Two fits in a row that agree, or a fit that agrees with the bottleneck of the car
-            // that left: the fold is known.
-            // The fold is known, and a steady hold lies within `verified_share` below it.
+            // The fold is known (two fits in a row agree, or a fit agrees with the bottleneck
+            // of the car that left), and a steady hold lies within `verified_share` below it.
             Some(_)
                 if credible.is_some_and(|f| {
                     (last_fit.is_some_and(|l: FoldFit| {
@@ -302,18 +283,101 @@ pub(super) fn search<M: VehicleModel>(
             }
         };
         if credible.is_some() {
-            last_fit = credible;
+            self.last_fit = credible;
         }
+        next
     }
-    if hi_held && !found.cancelled {
-        // The fold fit, never above the bottleneck of the car that left (when it is within
-        // `fit_rel_tol` below the fit; further below, the fit is not taken).
-        found.fold_fit =
-            fold_fit(&branch.steady_beta, left.min(delta_end.max(hi))).and_then(|f| match ghost {
-                Some(g) if f.ay_vf > g * (1.0 + h.fit_rel_tol) => None,
-                Some(g) if f.ay_vf > g => Some(FoldFit { ay_vf: g, ..f }),
-                _ => Some(f),
-            });
+
+    /// The fold fit of the final holds, never above the bottleneck of the car that left
+    /// (when it is within `fit_rel_tol` below the fit; further below, the fit is not taken).
+    fn fold(&self, cx: &Ctx<'_>) -> Option<FoldFit> {
+        if !self.hi_held {
+            return None;
+        }
+        let tol = cx.s.hold.fit_rel_tol;
+        let top = self.left.min(self.delta_end.max(self.hi));
+        fold_fit(&self.branch.steady_beta, top).and_then(|f| match self.ghost {
+            Some(g) if f.ay_vf > g * (1.0 + tol) => None,
+            Some(g) if f.ay_vf > g => Some(FoldFit { ay_vf: g, ..f }),
+            _ => Some(f),
+        })
+    }
+}
+
+/// Runs the search over the ramp's saved states. `delta_end` is the steering angle the ramp
+/// ended at (taken as not steady until a hold says otherwise); `holds_record` receives each
+/// hold's time series.
+pub(super) fn search<M: VehicleModel>(
+    snaps: &[Snapshot<M>],
+    consts: Consts,
+    delta_end: f64,
+    ramp_ay_vf: f64,
+    cx: &Ctx<'_>,
+    work: &mut Work,
+    mut holds_record: Option<&mut Vec<TimeSeries>>,
+) -> Found {
+    let mut found = Found {
+        holds: Vec::new(),
+        best: None,
+        bracket: (None, None),
+        fold_fit: None,
+        cancelled: false,
+    };
+    if snaps.is_empty() {
+        return found;
+    }
+    let d0 = snaps[0].delta;
+    let mut search = Search {
+        branch: Branch::default(),
+        hi: delta_end.max(snaps[snaps.len() - 1].delta),
+        hi_held: false,
+        left: f64::INFINITY,
+        ghost: None,
+        last_fit: None,
+        starts: Vec::new(),
+        d0,
+        delta_end,
+    };
+    // The first hold: where the ramp's a_y cosβ first reached 90 % of its limit value.
+    let first = snaps
+        .iter()
+        .find(|sn| sn.ay_vf >= 0.9 * ramp_ay_vf)
+        .map_or(0.5 * (d0 + search.hi), |sn| sn.delta);
+    let mut next = Some(first);
+    while let Some(delta) = next.take() {
+        // Enough holds, or none of the first few was steady: the car holds no turn here.
+        let none_steady = search.branch.tests.is_empty() && found.holds.len() >= NONE_STEADY_HOLDS;
+        if found.holds.len() >= cx.s.hold.max_holds || none_steady {
+            break;
+        }
+        let (plant, d_start, move_s, from_steady) = search.start(delta, snaps, consts, cx);
+        let mut series = holds_record.as_ref().map(|_| TimeSeries::default());
+        let Some((test, end, q)) = hold(
+            &plant,
+            d_start,
+            delta,
+            move_s,
+            from_steady,
+            cx,
+            series.as_mut(),
+        ) else {
+            found.cancelled = true;
+            break;
+        };
+        work.model_steps += test.steps;
+        work.periods += end.steps - plant.steps;
+        drop(plant);
+        if let (Some(all), Some(series)) = (holds_record.as_deref_mut(), series) {
+            all.push(series);
+        }
+        found.holds.push(test);
+        search.tell(delta, test, end, q);
+        found.best = search.branch.best();
+        found.bracket = search.bracket();
+        next = search.next(delta, cx);
+    }
+    if !found.cancelled {
+        found.fold_fit = search.fold(cx);
     }
     found
 }
