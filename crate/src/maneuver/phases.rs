@@ -241,156 +241,186 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
         let s = self.s;
         let n = self.n;
         loop {
-            match &mut self.stage {
-                Stage::Settle { since } => {
-                    if o.settled {
-                        self.gain_start = Some(plant.save());
-                        self.stage =
-                            Stage::Gain(GainTest::new(Signals::of(o), self.n_mean, self.step));
-                        continue;
-                    }
-                    if s.settle_max_s > 0.0 && o.i >= (*since).max(plant.c.full_ext) + n.settle_max
-                    {
-                        plant.freeze_torque(Some(self.torque_mean));
-                        self.stage = Stage::Check(Check {
-                            start: o.i,
-                            torque: self.torque_mean,
-                            early: (f64::INFINITY, f64::NEG_INFINITY),
-                            late: (f64::INFINITY, f64::NEG_INFINITY),
-                        });
-                        continue;
-                    }
-                    return Control::Steer(0.0);
-                }
-                Stage::Check(c) => {
-                    let k = o.i - c.start;
-                    let ax = o.out.a_x_mps2;
-                    let quarter = n.check / 4;
-                    let spread = |r: &mut (f64, f64)| *r = (r.0.min(ax), r.1.max(ax));
-                    if k < quarter {
-                        spread(&mut c.early);
-                    } else if k >= n.check - quarter {
-                        spread(&mut c.late);
-                    }
-                    if k + 1 < n.check {
-                        return Control::Steer(0.0);
-                    }
-                    let (early, late) = (c.early.1 - c.early.0, c.late.1 - c.late.0);
-                    let (start, torque) = (c.start, c.torque);
-                    plant.freeze_torque(None);
-                    if late > CHECK_AX_MPS2 && late >= 0.5 * early {
-                        // With the inputs fixed the car keeps oscillating: the car, not the
-                        // controller, cannot hold this (v, a_x).
-                        let reason = if torque >= 0.0 {
-                            StopReason::TractionLimit
-                        } else {
-                            StopReason::BrakeLimit
-                        };
-                        let detail = StopDetail::at(start, s.dt_s, None);
-                        return Self::plain(Status::Infeasible, reason, Some(detail));
-                    }
-                    if early <= CHECK_AX_MPS2 && late <= CHECK_AX_MPS2 {
-                        // No oscillation at all: the car drifts off its speed (a force limit
-                        // the speed-loss check ends) or converges slowly; settle on.
-                        self.stage = Stage::Settle { since: o.i };
-                        return Control::Steer(0.0);
-                    }
-                    if self.retried {
-                        let detail = StopDetail::at(start, s.dt_s, None);
-                        return Self::plain(
-                            Status::Failed,
-                            StopReason::DriverOscillation,
-                            Some(detail),
-                        );
-                    }
-                    // The oscillation died with the torque fixed: the controller drove it.
-                    self.retried = true;
-                    plant.scale_pid(RETRY_GAIN);
-                    self.stage = Stage::Settle { since: o.i };
-                    return Control::Steer(0.0);
-                }
-                Stage::Gain(g) => match g.sample(Signals::of(o), s, &n) {
-                    GainStep::Steer(d) => return Control::Steer(d),
-                    GainStep::Restart => {
-                        self.stage = Stage::Settle { since: o.i };
-                        return Control::Steer(0.0);
-                    }
-                    GainStep::Diverges => {
-                        let saved = self.gain_start.take();
-                        match saved {
-                            Some(saved) if self.step_retries < RETRY_STEPS => {
-                                // A smaller step from the settled straight-running state: a
-                                // car whose fold lies below the first step holds it.
-                                self.step_retries += 1;
-                                self.step *= STEP_RETRY_SHARE;
-                                *plant = Plant::resume(&saved, plant.c);
-                                self.stage = Stage::Settle { since: plant.steps };
-                                return Control::Again;
-                            }
-                            _ => {
-                                let detail = StopDetail::at(o.i, s.dt_s, None);
-                                return Self::plain(
-                                    Status::Infeasible,
-                                    StopReason::StraightUnstable,
-                                    Some(detail),
-                                );
-                            }
-                        }
-                    }
-                    GainStep::Measured(k) => {
-                        self.kappa = Some(k);
-                        // The reference ramps at whatever rate its κ gives, even a negative one.
-                        let usable = match s.scoring {
-                            Scoring::LastStable => k > 0.0,
-                            Scoring::Reference => k != 0.0,
-                        };
-                        if !(k.is_finite() && usable) {
-                            return Self::plain(Status::Failed, StopReason::KappaNotPositive, None);
-                        }
-                        self.delta_rate = Some(s.target_ay_rate_mps3 / k);
-                        self.stage = if s.ramp_from_step {
-                            Stage::WaitRamp {
-                                delta: g.step(),
-                                since: o.i,
-                            }
-                        } else {
-                            Stage::Return { start: o.i }
-                        };
-                        continue;
-                    }
-                },
+            // `None`: the stage changed, and the new one takes this sample.
+            let answer = match self.stage {
+                Stage::Settle { since } => self.settle(since, o, plant),
+                Stage::Check(_) => self.check(o, plant),
+                Stage::Gain(_) => self.gain(o, plant),
                 Stage::Return { start } => {
                     if o.settled
-                        && o.i - *start > n.ret.saturating_sub(n.read)
+                        && o.i - start > n.ret.saturating_sub(n.read)
                         && o.ay_vf < s.step_return_ay_mps2
                     {
                         self.stage = Stage::WaitRamp {
                             delta: 0.0,
                             since: o.i,
                         };
-                        continue;
+                        None
+                    } else {
+                        Some(Control::Steer(0.0))
                     }
-                    return Control::Steer(0.0);
                 }
                 Stage::WaitRamp { delta, since } => {
                     // A car that takes longer than a settle to calm down at the step starts
                     // the ramp anyway: the ramp only needs κ, and the search checks the limit.
-                    let waited = s.settle_max_s > 0.0 && o.i >= *since + n.settle_max;
+                    let waited = s.settle_max_s > 0.0 && o.i >= since + n.settle_max;
                     if (o.settled && o.yaw_err_rate < s.ramp_start_yaw_err_rate) || waited {
                         let rate = self.delta_rate.unwrap_or(0.0);
-                        self.stage = Stage::Ramp(Ramp::new(*delta, rate, o.i, &n));
-                        continue;
+                        self.stage = Stage::Ramp(Ramp::new(delta, rate, o.i, &n));
+                        None
+                    } else {
+                        Some(Control::Steer(delta))
                     }
-                    return Control::Steer(*delta);
                 }
                 // The ramp begins on this sample.
-                Stage::Ramp(r) => {
-                    let step = r.sample(Signals::of(o), s, &n);
-                    return match step {
-                        Ok(d) => Control::Steer(d),
-                        Err(e) => self.end_ramp(e),
-                    };
+                Stage::Ramp(ref mut r) => Some(match r.sample(Signals::of(o), s, &n) {
+                    Ok(d) => Control::Steer(d),
+                    Err(e) => self.end_ramp(e),
+                }),
+            };
+            if let Some(answer) = answer {
+                return answer;
+            }
+        }
+    }
+
+    /// Settling straight since sample `since`: on to the gain test once settled; after the
+    /// longest settle, on to the fixed-torque check.
+    fn settle(
+        &mut self,
+        since: u64,
+        o: &Observation,
+        plant: &mut Plant<M>,
+    ) -> Option<Control<End<M>>> {
+        if o.settled {
+            self.gain_start = Some(plant.save());
+            self.stage = Stage::Gain(GainTest::new(Signals::of(o), self.n_mean, self.step));
+            return None;
+        }
+        if self.s.settle_max_s > 0.0 && o.i >= since.max(plant.c.full_ext) + self.n.settle_max {
+            plant.freeze_torque(Some(self.torque_mean));
+            self.stage = Stage::Check(Check {
+                start: o.i,
+                torque: self.torque_mean,
+                early: (f64::INFINITY, f64::NEG_INFINITY),
+                late: (f64::INFINITY, f64::NEG_INFINITY),
+            });
+            return None;
+        }
+        Some(Control::Steer(0.0))
+    }
+
+    /// The fixed-torque check of a car that did not settle: the car's limit, our driver's
+    /// oscillation (retried once with softer gains), or a slow settle that goes on.
+    fn check(&mut self, o: &Observation, plant: &mut Plant<M>) -> Option<Control<End<M>>> {
+        let (s, n) = (self.s, self.n);
+        let Stage::Check(c) = &mut self.stage else {
+            unreachable!("the stage is the check")
+        };
+        let k = o.i - c.start;
+        let ax = o.out.a_x_mps2;
+        let quarter = n.check / 4;
+        let spread = |r: &mut (f64, f64)| *r = (r.0.min(ax), r.1.max(ax));
+        if k < quarter {
+            spread(&mut c.early);
+        } else if k >= n.check - quarter {
+            spread(&mut c.late);
+        }
+        if k + 1 < n.check {
+            return Some(Control::Steer(0.0));
+        }
+        let (early, late) = (c.early.1 - c.early.0, c.late.1 - c.late.0);
+        let (start, torque) = (c.start, c.torque);
+        plant.freeze_torque(None);
+        if late > CHECK_AX_MPS2 && late >= 0.5 * early {
+            // With the inputs fixed the car keeps oscillating: the car, not the controller,
+            // cannot hold this (v, a_x).
+            let reason = if torque >= 0.0 {
+                StopReason::TractionLimit
+            } else {
+                StopReason::BrakeLimit
+            };
+            let detail = StopDetail::at(start, s.dt_s, None);
+            return Some(Self::plain(Status::Infeasible, reason, Some(detail)));
+        }
+        if early <= CHECK_AX_MPS2 && late <= CHECK_AX_MPS2 {
+            // No oscillation at all: the car drifts off its speed (a force limit the
+            // speed-loss check ends) or converges slowly; settle on.
+            self.stage = Stage::Settle { since: o.i };
+            return Some(Control::Steer(0.0));
+        }
+        if self.retried {
+            let detail = StopDetail::at(start, s.dt_s, None);
+            return Some(Self::plain(
+                Status::Failed,
+                StopReason::DriverOscillation,
+                Some(detail),
+            ));
+        }
+        // The oscillation died with the torque fixed: the controller drove it.
+        self.retried = true;
+        plant.scale_pid(RETRY_GAIN);
+        self.stage = Stage::Settle { since: o.i };
+        Some(Control::Steer(0.0))
+    }
+
+    /// The steering-step gain test: its δ, a restart, a smaller step from the settled state
+    /// where the car diverged, or κ and on to the return or the ramp.
+    fn gain(&mut self, o: &Observation, plant: &mut Plant<M>) -> Option<Control<End<M>>> {
+        let (s, n) = (self.s, self.n);
+        let Stage::Gain(g) = &mut self.stage else {
+            unreachable!("the stage is the gain test")
+        };
+        match g.sample(Signals::of(o), s, &n) {
+            GainStep::Steer(d) => Some(Control::Steer(d)),
+            GainStep::Restart => {
+                self.stage = Stage::Settle { since: o.i };
+                Some(Control::Steer(0.0))
+            }
+            GainStep::Diverges => match self.gain_start.take() {
+                Some(saved) if self.step_retries < RETRY_STEPS => {
+                    // A smaller step from the settled straight-running state: a car whose
+                    // fold lies below the first step holds it.
+                    self.step_retries += 1;
+                    self.step *= STEP_RETRY_SHARE;
+                    *plant = Plant::resume(&saved, plant.c);
+                    self.stage = Stage::Settle { since: plant.steps };
+                    Some(Control::Again)
                 }
+                _ => {
+                    let detail = StopDetail::at(o.i, s.dt_s, None);
+                    Some(Self::plain(
+                        Status::Infeasible,
+                        StopReason::StraightUnstable,
+                        Some(detail),
+                    ))
+                }
+            },
+            GainStep::Measured(k) => {
+                let step = g.step();
+                self.kappa = Some(k);
+                // The reference ramps at whatever rate its κ gives, even a negative one.
+                let usable = match s.scoring {
+                    Scoring::LastStable => k > 0.0,
+                    Scoring::Reference => k != 0.0,
+                };
+                if !(k.is_finite() && usable) {
+                    return Some(Self::plain(
+                        Status::Failed,
+                        StopReason::KappaNotPositive,
+                        None,
+                    ));
+                }
+                self.delta_rate = Some(s.target_ay_rate_mps3 / k);
+                self.stage = if s.ramp_from_step {
+                    Stage::WaitRamp {
+                        delta: step,
+                        since: o.i,
+                    }
+                } else {
+                    Stage::Return { start: o.i }
+                };
+                None
             }
         }
     }
