@@ -1,9 +1,12 @@
 //! The A/B comparison's core side: share links that carry both setups, and the list of
-//! settings and parameters that differ between them.
+//! settings and parameters that differ between them, in words.
 
 use gggv::setup::{differences, Setup};
 use gggv::share::{self, Link};
+use serde_json::{json, Value};
 use wasm_bindgen::prelude::*;
+
+use crate::words::difference_text;
 
 fn parse_setup(json: &str, what: &str) -> Result<Setup, JsError> {
     Setup::from_text(json, what, None, None).map_err(|e| JsError::new(&e.to_string()))
@@ -37,7 +40,21 @@ pub fn decode_share_link(fragment: &str) -> Result<String, JsError> {
         view,
         compare,
     } = share::decode_link(fragment).map_err(|e| JsError::new(&e.to_string()))?;
-    Ok(serde_json::json!({ "setup": setup, "view": view, "compare": compare }).to_string())
+    Ok(json!({ "setup": setup, "view": view, "compare": compare }).to_string())
+}
+
+/// [`differences`] of two setups (JSON) in words, as a JSON list of `{key, text}` ("mass
+/// vehicle: 782 → 850 kg", [`difference_text`]).
+#[wasm_bindgen(js_name = differenceTexts)]
+pub fn difference_texts(a_json: &str, b_json: &str) -> Result<String, JsError> {
+    let a = parse_setup(a_json, "the pinned setup A")?;
+    let b = parse_setup(b_json, "the setup B")?;
+    let d = differences(&a, &b).map_err(|e| JsError::new(&e.to_string()))?;
+    let texts: Vec<Value> = d
+        .iter()
+        .map(|d| json!({ "key": d.key, "text": difference_text(d) }))
+        .collect();
+    Ok(Value::Array(texts).to_string())
 }
 
 /// [`differences`] of two setups (JSON) as a JSON list of `{key, a, b}`.
@@ -52,7 +69,6 @@ pub fn setup_differences(a_json: &str, b_json: &str) -> Result<String, JsError> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use serde_json::Value;
 
     #[test]
     fn a_comparison_link_round_trips_through_the_page_api() {
@@ -65,5 +81,10 @@ mod tests {
         let plain = encode_share_link(b, "{}", "").unwrap();
         let back: Value = serde_json::from_str(&decode_share_link(&plain).unwrap()).unwrap();
         assert!(back["compare"].is_null());
+        let words: Value = serde_json::from_str(&difference_texts(a, b).unwrap()).unwrap();
+        assert_eq!(
+            words,
+            json!([{"key": "validation.mass_kg", "text": "Mass m: 782 → 850 kg"}])
+        );
     }
 }

@@ -2,15 +2,19 @@
 //!
 //! No physics and no scheduling lives here. The worker builds a [`SweepJob`] (the core's
 //! [`Job`]) and runs it on the thread pool or in batches (posting the numbers of the finished
-//! runs and honouring cancel as it goes, adaptive rounds included); the main thread validates setups,
-//! encodes share links and draws the charts (plotters needs the DOM for text, so charts are
-//! never drawn in a worker).
+//! runs and honouring cancel as it goes, adaptive rounds included) and times the models
+//! (`bench.rs`); the main thread validates setups, encodes share links, draws the charts
+//! (plotters needs the DOM for text, so charts are never drawn in a worker) and finds the
+//! run under the mouse, and says everything about runs and setups in words (`words.rs`), so
+//! the page formats no value of its own.
 
+mod bench;
 mod carfile;
 mod charts;
 mod compare;
 mod fields;
 mod records;
+mod words;
 
 use gggv::export;
 use gggv::maneuver::Procedure;
@@ -22,6 +26,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use wasm_bindgen::prelude::*;
 
+pub use bench::us_per_step_of;
 pub use carfile::*;
 pub use charts::*;
 pub use compare::*;
@@ -29,6 +34,7 @@ pub use fields::*;
 pub use records::{
     phase_names, record_layout, status_names, stop_reason_names, Field, RECORD_STRIDE,
 };
+pub use words::*;
 
 #[cfg(feature = "threads")]
 pub use wasm_bindgen_rayon::init_thread_pool;
@@ -79,6 +85,18 @@ pub fn model_names() -> Vec<String> {
 #[wasm_bindgen]
 pub fn models() -> String {
     serde_json::to_string(registry::MODELS).expect("serialises")
+}
+
+/// The analytic limit the g-g slice draws under the runs of a setup (JSON): `[a_max, drag]`
+/// [m/s²] of the validation model's force circle (radius μ·a_max about a_x = −drag), as
+/// JSON, or `null` for a model without one.
+#[wasm_bindgen(js_name = analyticCircle)]
+pub fn analytic_circle(setup_json: &str) -> Result<String, JsError> {
+    let s = parse_setup(setup_json).map_err(js_error)?;
+    let entry = s.model_entry().map_err(js_error)?;
+    let circle = (entry.schema == registry::Schema::Validation)
+        .then_some([s.validation.a_max_mps2, s.validation.drag_mps2]);
+    Ok(serde_json::to_string(&circle).expect("serialises"))
 }
 
 #[derive(Serialize)]
@@ -500,6 +518,14 @@ mod tests {
             "{} runs: the refinement added probes",
             records.len()
         );
+    }
+
+    /// The validation model's force circle, of its setup's radius and drag; none for MF52.
+    #[test]
+    fn only_the_validation_model_has_an_analytic_circle() {
+        let c = analytic_circle(r#"{"validation": {"a_max_mps2": 18, "drag_mps2": 1.5}}"#);
+        assert_eq!(c.unwrap(), "[18.0,1.5]");
+        assert_eq!(analytic_circle(r#"{"model": "ocd-mf52"}"#).unwrap(), "null");
     }
 
     /// A μ sweep: each record carries its μ, in grid order g̃, μ, v, a_x.

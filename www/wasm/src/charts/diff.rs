@@ -9,6 +9,7 @@ use super::{
     draw_error, draw_legend, extent, mu_label, padded, same, series_color, DiffOptions, DrawResult,
     Mapping, RunPoint,
 };
+use crate::words::fixed;
 
 /// What the difference view drew: its mapping, every difference, and the points that are
 /// feasible in only one of the results.
@@ -22,6 +23,33 @@ pub(crate) struct Drawn {
     /// Shared points feasible in B only, and in A only.
     pub only_b: usize,
     pub only_a: usize,
+    /// The caption in words: how many points differ, by how much, and those feasible in
+    /// one result only.
+    pub summary: String,
+}
+
+impl Drawn {
+    fn summary(&self) -> String {
+        let d = &self.differences;
+        if d.is_empty() {
+            return "A and B have no feasible (g̃, μ, v, a_x) point in common yet.".to_string();
+        }
+        let (lo, hi) = extent(d.iter().map(|p| p[2]));
+        let only = if self.only_b > 0 || self.only_a > 0 {
+            format!(
+                " · feasible in B only: {}, in A only: {}",
+                self.only_b, self.only_a
+            )
+        } else {
+            String::new()
+        };
+        format!(
+            "{} a_x points feasible in both; Δa_y,max from {} to {} m/s²{only}",
+            d.len(),
+            fixed(lo, 4),
+            fixed(hi, 4)
+        )
+    }
 }
 
 /// The differences of `b` against `a` in the slice of `o`.
@@ -42,6 +70,7 @@ pub(crate) fn differences(b: &[RunPoint], a: &[RunPoint], o: &DiffOptions) -> Dr
     }
     out.differences
         .sort_by(|p, q| p[0].total_cmp(&q[0]).then(p[1].total_cmp(&q[1])));
+    out.summary = out.summary();
     out
 }
 
@@ -159,5 +188,12 @@ mod tests {
         let d = differences(&b, &a, &o);
         assert_eq!(d.differences, vec![[30.0, -5.0, -0.25], [30.0, 0.0, 0.5]]);
         assert_eq!((d.only_b, d.only_a), (1, 0));
+        assert_eq!(
+            d.summary,
+            "2 a_x points feasible in both; Δa_y,max from -0.2500 to 0.5000 m/s² · feasible in B \
+             only: 1, in A only: 0"
+        );
+        let none = differences(&b[3..], &a, &o);
+        assert!(none.summary.starts_with("A and B have no feasible"));
     }
 }

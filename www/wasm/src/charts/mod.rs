@@ -1,11 +1,12 @@
 //! The page's charts, each written once over any plotters `DrawingBackend`: drawn on a page
 //! canvas and, for downloads, into an SVG string. Each returns the mapping between its plot
-//! area and data coordinates, so the page can turn a mouse position into a data point.
+//! area and data coordinates, from which [`pick`] finds the run under a mouse position.
 
 mod diff;
 mod gg;
 mod holds;
 mod kappa;
+mod pick;
 mod surface;
 mod timeseries;
 
@@ -17,6 +18,8 @@ use wasm_bindgen::prelude::*;
 
 use crate::records::{status_of, Field, RECORD_STRIDE};
 use gggv::maneuver::Status;
+
+pub use pick::{pick_gg, pick_kappa};
 
 /// A run as the charts see it.
 #[derive(Clone, Copy, Debug)]
@@ -59,22 +62,27 @@ fn one_mu() -> Vec<f64> {
 pub(crate) fn parse_records(records: &[f64]) -> Vec<RunPoint> {
     records
         .chunks_exact(RECORD_STRIDE)
-        .filter_map(|r| Some((r, status_of(Field::Status.in_record(r))?)))
-        .map(|(r, status)| RunPoint {
-            gz: Field::GzMps2.in_record(r),
-            mu: Field::Mu.in_record(r),
-            v: Field::VMps.in_record(r),
-            ax: Field::AxMps2.in_record(r),
-            status,
-            ay: Field::AyCorrMps2.in_record(r),
-            kappa: Field::KappaMps2PerRad.in_record(r),
-        })
+        .filter_map(run_point)
         .collect()
 }
 
+/// The run of one record, `None` while it is unfinished.
+pub(crate) fn run_point(r: &[f64]) -> Option<RunPoint> {
+    Some(RunPoint {
+        gz: Field::GzMps2.in_record(r),
+        mu: Field::Mu.in_record(r),
+        v: Field::VMps.in_record(r),
+        ax: Field::AxMps2.in_record(r),
+        status: status_of(Field::Status.in_record(r))?,
+        ay: Field::AyCorrMps2.in_record(r),
+        kappa: Field::KappaMps2PerRad.in_record(r),
+    })
+}
+
 /// Plot area in canvas pixels and the data range it shows, and the chart's title (for the
-/// file names of its downloads).
-#[derive(Clone, Debug, Default, Serialize)]
+/// file names of its downloads). The page hands it back to find the run under the mouse
+/// ([`pick`]).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub(crate) struct Mapping {
     pub left: i32,
     pub top: i32,
@@ -82,6 +90,7 @@ pub(crate) struct Mapping {
     pub bottom: i32,
     pub x: [f64; 2],
     pub y: [f64; 2],
+    #[serde(default)]
     pub title: String,
 }
 
