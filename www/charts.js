@@ -1,38 +1,12 @@
-// Chart glue: draws the Rust charts (plotters) on the page's canvases, turns mouse positions
-// into data points, and downloads each chart as PNG or SVG.
+// Chart glue and the page's help texts: the canvas pixel under the mouse (the core finds the
+// run there), each chart's PNG and SVG downloads, and the plain explanations of a run's
+// phases and of the held-steering tests.
 
-/** Data coordinates of a mouse event on a canvas drawn with `mapping`. */
-export function toData(canvas, mapping, event) {
+/** The canvas pixel under a mouse event (the canvas may be drawn scaled): what the core's
+ *  `pickGg` and `pickKappa` take. */
+export function canvasPixel(canvas, event) {
   const r = canvas.getBoundingClientRect();
-  const px = ((event.clientX - r.left) * canvas.width) / r.width;
-  const py = ((event.clientY - r.top) * canvas.height) / r.height;
-  const fx = (px - mapping.left) / (mapping.right - mapping.left);
-  const fy = (py - mapping.top) / (mapping.bottom - mapping.top);
-  return {
-    inside: fx >= 0 && fx <= 1 && fy >= 0 && fy <= 1,
-    x: mapping.x[0] + fx * (mapping.x[1] - mapping.x[0]),
-    y: mapping.y[1] - fy * (mapping.y[1] - mapping.y[0]),
-    fx,
-    fy,
-  };
-}
-
-/** Index of the record nearest to (x, y) in plot fractions, among indices `candidates`. */
-export function nearest(candidates, point, mapping, xOf, yOf) {
-  const sx = mapping.x[1] - mapping.x[0];
-  const sy = mapping.y[1] - mapping.y[0];
-  let best = -1;
-  let bestD = Infinity;
-  for (const i of candidates) {
-    const dx = (xOf(i) - point.x) / sx;
-    const dy = (yOf(i) - point.y) / sy;
-    const d = dx * dx + dy * dy;
-    if (d < bestD) {
-      bestD = d;
-      best = i;
-    }
-  }
-  return bestD < 0.003 ? best : -1;
+  return [((event.clientX - r.left) * canvas.width) / r.width, ((event.clientY - r.top) * canvas.height) / r.height];
 }
 
 function download(href, name) {

@@ -1,7 +1,7 @@
 // The sweep worker: runs the simulation off the main thread, with the rayon thread pool when
 // the page is cross-origin isolated. It posts plain numbers; the page draws.
 //
-// Messages in:  {type: 'init', mode: 'threads'|'single', threads}   {type: 'bench', id, setups}
+// Messages in:  {type: 'init', mode: 'threads'|'single', threads}   {type: 'bench', id, models}
 //               {type: 'sweep', id, setup}   {type: 'cancel', id}   {type: 'single', id, index}
 // Messages out: {type: 'ready', mode, threads}   {type: 'started', id, runs, grid}
 //               {type: 'records', id, records (run index first), total, rounds}
@@ -122,33 +122,11 @@ async function single({ id, index }) {
   self.postMessage({ type: 'single', id, index, flat, phase, holds, result, stopSentence }, [flat.buffer, phase.buffer, holds.buffer]);
 }
 
-// µs per simulated step of one full QSS run (v = 40, g̃ = 9.81, a_x = 0) of each setup, best of
-// five, the same measurement as the CLI's `gggv bench`.
-async function bench({ id, setups }) {
+// µs per simulated step of one QSS run of each model, timed in this worker by the core's
+// procedure (`usPerStep`: the one `gggv bench` follows).
+function bench({ id, models }) {
   const usPerStep = {};
-  for (const [name, setup] of Object.entries(setups)) {
-    const one = new wasm.SweepJob(setup);
-    let best = Infinity;
-    let steps = 0;
-    for (let k = 0; k < 5; k++) {
-      const t0 = performance.now();
-      const rec = one.benchRun(0);
-      const ms = performance.now() - t0;
-      steps = rec[layout.offsets.steps];
-      best = Math.min(best, (ms * 1000) / steps);
-    }
-    if (steps < 1000) {
-      // The run ended at once (a diverging model): time plain steps instead, as the CLI does.
-      best = Infinity;
-      for (let k = 0; k < 5; k++) {
-        const t0 = performance.now();
-        one.stepPlainly(5000, 1e-4); // small enough for LINEAR to stay stable, as the CLI does
-        best = Math.min(best, ((performance.now() - t0) * 1000) / 5000);
-      }
-    }
-    one.free();
-    usPerStep[name] = best;
-  }
+  for (const name of models) usPerStep[name] = wasm.usPerStep(name);
   self.postMessage({ type: 'bench', id, usPerStep });
 }
 

@@ -57,15 +57,6 @@ pub fn difference_texts(a_json: &str, b_json: &str) -> Result<String, JsError> {
     Ok(Value::Array(texts).to_string())
 }
 
-/// [`differences`] of two setups (JSON) as a JSON list of `{key, a, b}`.
-#[wasm_bindgen(js_name = setupDifferences)]
-pub fn setup_differences(a_json: &str, b_json: &str) -> Result<String, JsError> {
-    let a = parse_setup(a_json, "the pinned setup A")?;
-    let b = parse_setup(b_json, "the setup B")?;
-    let d = differences(&a, &b).map_err(|e| JsError::new(&e.to_string()))?;
-    Ok(serde_json::to_string(&d).expect("serialises"))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -283,38 +283,6 @@ impl SweepJob {
         self.poll()
     }
 
-    /// Runs grid point `index` once more and returns its record (`RECORD_STRIDE` numbers)
-    /// without touching the sweep: what the page's benchmark times.
-    #[wasm_bindgen(js_name = benchRun)]
-    pub fn bench_run(&self, index: usize) -> Result<Vec<f64>, JsError> {
-        if index >= self.shared.prepared.len() {
-            return Err(JsError::new(&format!(
-                "run {index} is not in the grid of {} runs",
-                self.shared.prepared.len()
-            )));
-        }
-        let mut out = Vec::with_capacity(RECORD_STRIDE);
-        records::push(&mut out, &self.shared.prepared.run_one(index, None, None));
-        Ok(out)
-    }
-
-    /// Steps the model `steps` times by `dt_s` seconds from straight driving at grid point 0's
-    /// speed with no inputs (a plain cost measurement, as `gggv bench` does at 0.1 ms for a
-    /// model whose QSS run ends at once, so finite numbers are timed, not a diverged state).
-    /// Returns the forward speed after the last step [m/s] (not finite if it diverged).
-    #[wasm_bindgen(js_name = stepPlainly)]
-    pub fn step_plainly(&self, steps: usize, dt_s: f64) -> Result<f64, JsError> {
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(JsError::new(&format!(
-                "invalid step dt_s = {dt_s}: must be a finite number > 0 s"
-            )));
-        }
-        let p = &self.shared.prepared;
-        Ok(p.model()
-            .step_plainly(&p.grid().target(0), dt_s, steps)
-            .v_x_mps)
-    }
-
     /// Whether the sweep is complete (every run, refinement included).
     #[wasm_bindgen(js_name = isDone)]
     pub fn is_done(&self) -> bool {
@@ -428,29 +396,6 @@ mod tests {
                 .collect(),
             job.csv().unwrap(),
         )
-    }
-
-    /// The page's plain-step benchmark steps by the dt it is given: ocd-linear stays finite
-    /// over 5000 steps of 0.1 ms (what the worker asks for), where its setup's 2 ms, which
-    /// the step once silently used, diverges.
-    #[test]
-    fn plain_steps_use_the_given_step() {
-        let job = SweepJob::new(
-            r#"{"model": "ocd-linear", "grid": {"gz": "9.81", "v": "40", "ax": "0"}}"#,
-        )
-        .unwrap();
-        let v = job.step_plainly(5000, 1e-4).unwrap();
-        assert!(
-            v.is_finite() && (v - 40.0).abs() < 5.0,
-            "v after 0.5 s: {v}"
-        );
-        let setup_dt = parse_setup(r#"{"model": "ocd-linear"}"#)
-            .unwrap()
-            .maneuver
-            .dt_s;
-        assert_eq!(setup_dt, 2e-3);
-        let v = job.step_plainly(5000, setup_dt).unwrap();
-        assert!(!v.is_finite(), "ocd-linear at 2 ms should diverge: {v}");
     }
 
     /// The page's model list is the registry's: every listed name with its title, each
