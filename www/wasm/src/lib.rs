@@ -2,15 +2,19 @@
 //!
 //! No physics and no scheduling lives here. The worker builds a [`SweepJob`] (the core's
 //! [`Job`]) and runs it on the thread pool or in batches (posting the numbers of the finished
-//! runs and honouring cancel as it goes, adaptive rounds included); the main thread validates setups,
-//! encodes share links and draws the charts (plotters needs the DOM for text, so charts are
-//! never drawn in a worker).
+//! runs and honouring cancel as it goes, adaptive rounds included) and times the models
+//! (`bench.rs`); the main thread validates setups, encodes share links, draws the charts
+//! (plotters needs the DOM for text, so charts are never drawn in a worker) and finds the
+//! run under the mouse, and says everything about runs and setups in words (`words.rs`), so
+//! the page formats no value of its own.
 
+mod bench;
 mod carfile;
 mod charts;
 mod compare;
 mod fields;
 mod records;
+mod words;
 
 use gggv::export;
 use gggv::maneuver::Procedure;
@@ -22,6 +26,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use wasm_bindgen::prelude::*;
 
+pub use bench::us_per_step_of;
 pub use carfile::*;
 pub use charts::*;
 pub use compare::*;
@@ -29,6 +34,7 @@ pub use fields::*;
 pub use records::{
     phase_names, record_layout, status_names, stop_reason_names, Field, RECORD_STRIDE,
 };
+pub use words::*;
 
 #[cfg(feature = "threads")]
 pub use wasm_bindgen_rayon::init_thread_pool;
@@ -79,6 +85,18 @@ pub fn model_names() -> Vec<String> {
 #[wasm_bindgen]
 pub fn models() -> String {
     serde_json::to_string(registry::MODELS).expect("serialises")
+}
+
+/// The analytic limit the g-g slice draws under the runs of a setup (JSON): `[a_max, drag]`
+/// [m/s²] of the validation model's force circle (radius μ·a_max about a_x = −drag), as
+/// JSON, or `null` for a model without one.
+#[wasm_bindgen(js_name = analyticCircle)]
+pub fn analytic_circle(setup_json: &str) -> Result<String, JsError> {
+    let s = parse_setup(setup_json).map_err(js_error)?;
+    let entry = s.model_entry().map_err(js_error)?;
+    let circle = (entry.schema == registry::Schema::Validation)
+        .then_some([s.validation.a_max_mps2, s.validation.drag_mps2]);
+    Ok(serde_json::to_string(&circle).expect("serialises"))
 }
 
 #[derive(Serialize)]
@@ -265,38 +283,6 @@ impl SweepJob {
         self.poll()
     }
 
-    /// Runs grid point `index` once more and returns its record (`RECORD_STRIDE` numbers)
-    /// without touching the sweep: what the page's benchmark times.
-    #[wasm_bindgen(js_name = benchRun)]
-    pub fn bench_run(&self, index: usize) -> Result<Vec<f64>, JsError> {
-        if index >= self.shared.prepared.len() {
-            return Err(JsError::new(&format!(
-                "run {index} is not in the grid of {} runs",
-                self.shared.prepared.len()
-            )));
-        }
-        let mut out = Vec::with_capacity(RECORD_STRIDE);
-        records::push(&mut out, &self.shared.prepared.run_one(index, None, None));
-        Ok(out)
-    }
-
-    /// Steps the model `steps` times by `dt_s` seconds from straight driving at grid point 0's
-    /// speed with no inputs (a plain cost measurement, as `gggv bench` does at 0.1 ms for a
-    /// model whose QSS run ends at once, so finite numbers are timed, not a diverged state).
-    /// Returns the forward speed after the last step [m/s] (not finite if it diverged).
-    #[wasm_bindgen(js_name = stepPlainly)]
-    pub fn step_plainly(&self, steps: usize, dt_s: f64) -> Result<f64, JsError> {
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(JsError::new(&format!(
-                "invalid step dt_s = {dt_s}: must be a finite number > 0 s"
-            )));
-        }
-        let p = &self.shared.prepared;
-        Ok(p.model()
-            .step_plainly(&p.grid().target(0), dt_s, steps)
-            .v_x_mps)
-    }
-
     /// Whether the sweep is complete (every run, refinement included).
     #[wasm_bindgen(js_name = isDone)]
     pub fn is_done(&self) -> bool {
@@ -412,29 +398,6 @@ mod tests {
         )
     }
 
-    /// The page's plain-step benchmark steps by the dt it is given: ocd-linear stays finite
-    /// over 5000 steps of 0.1 ms (what the worker asks for), where its setup's 2 ms, which
-    /// the step once silently used, diverges.
-    #[test]
-    fn plain_steps_use_the_given_step() {
-        let job = SweepJob::new(
-            r#"{"model": "ocd-linear", "grid": {"gz": "9.81", "v": "40", "ax": "0"}}"#,
-        )
-        .unwrap();
-        let v = job.step_plainly(5000, 1e-4).unwrap();
-        assert!(
-            v.is_finite() && (v - 40.0).abs() < 5.0,
-            "v after 0.5 s: {v}"
-        );
-        let setup_dt = parse_setup(r#"{"model": "ocd-linear"}"#)
-            .unwrap()
-            .maneuver
-            .dt_s;
-        assert_eq!(setup_dt, 2e-3);
-        let v = job.step_plainly(5000, setup_dt).unwrap();
-        assert!(!v.is_finite(), "ocd-linear at 2 ms should diverge: {v}");
-    }
-
     /// The page's model list is the registry's: every listed name with its title, each
     /// with a default setup, `ocd-file` known but not offered.
     #[test]
@@ -500,6 +463,14 @@ mod tests {
             "{} runs: the refinement added probes",
             records.len()
         );
+    }
+
+    /// The validation model's force circle, of its setup's radius and drag; none for MF52.
+    #[test]
+    fn only_the_validation_model_has_an_analytic_circle() {
+        let c = analytic_circle(r#"{"validation": {"a_max_mps2": 18, "drag_mps2": 1.5}}"#);
+        assert_eq!(c.unwrap(), "[18.0,1.5]");
+        assert_eq!(analytic_circle(r#"{"model": "ocd-mf52"}"#).unwrap(), "null");
     }
 
     /// A μ sweep: each record carries its μ, in grid order g̃, μ, v, a_x.
