@@ -10,7 +10,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::Serialize;
 
-use super::{draw_error, draw_legend, extent, padded, DrawResult, HoldsOptions, Mapping};
+use super::{draw_error, draw_legend, extent, padded, Chart2d, DrawResult, HoldsOptions, Mapping};
 use crate::records::{verdict_code, verdict_names, HOLD_HEADER, VERDICTS};
 
 /// One held-steering test as the chart sees it.
@@ -178,7 +178,56 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(draw_error)?;
-    if let Some(limit) = o.limit_ay_vf_mps2 {
+    legend_entries(&mut chart, holds, o.limit_ay_vf_mps2, (x0, x1))?;
+    let names = verdict_names();
+    let mut lines = Vec::with_capacity(holds.len());
+    let mut ends = Vec::with_capacity(holds.len());
+    for (k, h) in holds.iter().enumerate() {
+        let color = verdict_color(h.verdict);
+        let points = thin(h.t, h.ay, 800);
+        let style = color.stroke_width(2);
+        if h.verdict == Verdict::Undecided {
+            chart
+                .draw_series(DashedLineSeries::new(points.iter().copied(), 6, 3, style))
+                .map_err(draw_error)?;
+        } else {
+            chart
+                .draw_series(LineSeries::new(points.iter().copied(), style))
+                .map_err(draw_error)?;
+        }
+        if let Some(&end) = points.last() {
+            chart
+                .draw_series(std::iter::once(Circle::new(end, 3, color.filled())))
+                .map_err(draw_error)?;
+            ends.push(Some(chart.backend_coord(&end)));
+        } else {
+            ends.push(None);
+        }
+        lines.push(Line {
+            delta_rad: h.delta,
+            verdict: names[usize::from(verdict_code(h.verdict))].clone(),
+            samples: h.t.len(),
+            label: format!("{}: δ = {:.6} rad", k + 1, h.delta),
+        });
+    }
+    draw_labels(&root, holds, &ends, &lines)?;
+    draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+    root.present().map_err(draw_error)?;
+    Ok(Drawn {
+        mapping: Mapping::of(&chart, [x0, x1], [y0, y1]).titled(title),
+        lines,
+    })
+}
+
+/// The dashed line of the limit found, and a legend entry for each verdict the holds have,
+/// in verdict order.
+fn legend_entries<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart2d<'a, DB>,
+    holds: &[HoldLine<'_>],
+    limit: Option<f64>,
+    (x0, x1): (f64, f64),
+) -> DrawResult<()> {
+    if let Some(limit) = limit {
         let grey = RGBColor(20, 20, 20);
         chart
             .draw_series(DashedLineSeries::new(
@@ -223,40 +272,18 @@ pub(crate) fn draw<DB: DrawingBackend>(
             });
         }
     }
-    let names = verdict_names();
-    let mut lines = Vec::with_capacity(holds.len());
-    let mut ends = Vec::with_capacity(holds.len());
-    for (k, h) in holds.iter().enumerate() {
-        let color = verdict_color(h.verdict);
-        let points = thin(h.t, h.ay, 800);
-        let style = color.stroke_width(2);
-        if h.verdict == Verdict::Undecided {
-            chart
-                .draw_series(DashedLineSeries::new(points.iter().copied(), 6, 3, style))
-                .map_err(draw_error)?;
-        } else {
-            chart
-                .draw_series(LineSeries::new(points.iter().copied(), style))
-                .map_err(draw_error)?;
-        }
-        if let Some(&end) = points.last() {
-            chart
-                .draw_series(std::iter::once(Circle::new(end, 3, color.filled())))
-                .map_err(draw_error)?;
-            ends.push(Some(chart.backend_coord(&end)));
-        } else {
-            ends.push(None);
-        }
-        lines.push(Line {
-            delta_rad: h.delta,
-            verdict: names[usize::from(verdict_code(h.verdict))].clone(),
-            samples: h.t.len(),
-            label: format!("{}: δ = {:.6} rad", k + 1, h.delta),
-        });
-    }
-    // The labels right of the lines' ends, moved apart where they would overlap, a leader
-    // line from a moved label back to its end, each on a pale box so lines do not cross
-    // its text.
+    Ok(())
+}
+
+/// The labels right of the lines' ends (`ends` in pixels, `None` for an empty hold), moved
+/// apart where they would overlap, a leader line from a moved label back to its end, each on
+/// a pale box so lines do not cross its text.
+fn draw_labels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    holds: &[HoldLine<'_>],
+    ends: &[Option<(i32, i32)>],
+    lines: &[Line],
+) -> DrawResult<()> {
     let drawn_ends: Vec<(usize, (i32, i32))> = ends
         .iter()
         .enumerate()
@@ -288,12 +315,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
         root.draw(&Text::new(lines[k].label.clone(), (lx, ly), style))
             .map_err(draw_error)?;
     }
-    draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
-    root.present().map_err(draw_error)?;
-    Ok(Drawn {
-        mapping: Mapping::of(&chart, [x0, x1], [y0, y1]).titled(title),
-        lines,
-    })
+    Ok(())
 }
 
 #[cfg(test)]
