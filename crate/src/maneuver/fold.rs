@@ -157,8 +157,8 @@ pub(super) fn propose(
     let bisect = Some(0.5 * (lo + hi));
     let n = steady.len();
     if n < 3 {
-        // Two points cannot place a fold: bisect, but closer to the top, where a fold's
-        // gain is.
+        // Two points cannot place a fold: the bracket's midpoint (written as lo + ½(hi − lo),
+        // which rounds differently from `bisect`; kept so results keep their bits).
         return (Some(lo + 0.5 * (hi - lo)), None);
     }
     let top = &steady[n - 3..];
