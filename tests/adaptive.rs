@@ -160,7 +160,7 @@ fn adaptive_runs_are_sorted_flagged_and_the_coarse_grid_is_kept() {
     assert!(json.contains("\"ax_adaptive_tol_mps2\": 0.5"));
     let csv = export::to_csv(&result);
     assert_eq!(csv.lines().count(), result.runs.len() + 1);
-    assert_eq!(csv.lines().next(), Some(export::CSV_HEADER));
+    assert_eq!(csv.lines().next(), Some(export::csv_header(false).as_str()));
 }
 
 fn multi_slice() -> Setup {

@@ -52,12 +52,12 @@ fn csv_has_a_mu_column_only_for_a_mu_grid() {
     let setup = validation_mu_setup();
     let csv = export::to_csv(&sweep::run(&setup, &Hooks::default()).unwrap());
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some(export::CSV_HEADER_MU));
+    assert_eq!(lines.next(), Some(export::csv_header(true).as_str()));
     assert!(lines.next().unwrap().starts_with("9.81,0.6,40,-30,"));
     let mut plain = setup.clone();
     plain.grid.mu = Range::single(1.0);
     let csv = export::to_csv(&sweep::run(&plain, &Hooks::default()).unwrap());
-    assert_eq!(csv.lines().next(), Some(export::CSV_HEADER));
+    assert_eq!(csv.lines().next(), Some(export::csv_header(false).as_str()));
 }
 
 #[test]

@@ -77,7 +77,7 @@ fn csv_numbers_read_back_to_the_same_f64() {
     let r = sweep::run(&setup, &Hooks::default()).unwrap();
     let csv = export::to_csv(&r);
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some(export::CSV_HEADER));
+    assert_eq!(lines.next(), Some(export::csv_header(false).as_str()));
     for (line, run) in lines.zip(&r.runs) {
         let f: Vec<&str> = line.split(',').collect();
         assert_eq!(f.len(), 10);

@@ -1,15 +1,10 @@
 //! The result cube as files: `gggv.csv` (one row per run) and `gggv.json` (everything).
 
-use std::fmt::Write as _;
-
 use serde::{Deserialize, Serialize};
 
+use super::columns::{RunColumn, RunSpec};
 use crate::error::{Error, Result};
 use crate::sweep::{PartResult, SweepResult};
-
-/// The exact header of `gggv.csv`.
-pub const CSV_HEADER: &str =
-    "gz_mps2,v_mps,ax_mps2,ay_max_mps2,ay_body_mps2,beta_rad,kappa_mps2_per_rad,status,steps,simulated_s";
 
 /// Format tag and version of `gggv.json`.
 pub const JSON_FORMAT: &str = "gggv-result";
@@ -25,46 +20,51 @@ pub fn part_file_name(shard: crate::sweep::Shard) -> String {
     format!("gggv-part-{}-of-{}.json", shard.index, shard.count)
 }
 
-/// The header of `gggv.csv` for a μ sweep: [`CSV_HEADER`] with `mu` after `gz_mps2`.
-pub const CSV_HEADER_MU: &str =
-    "gz_mps2,mu,v_mps,ax_mps2,ay_max_mps2,ay_body_mps2,beta_rad,kappa_mps2_per_rad,status,steps,simulated_s";
-
 /// Whether `gggv.csv` of this result has the `mu` column: when the grid's μ is anything but
 /// the default single value 1.
 pub fn csv_has_mu(result: &SweepResult) -> bool {
     result.setup.grid.mu != crate::setup::Range::single(1.0)
 }
 
+/// The columns of `gggv.csv`: the [`RunColumn`]s with a `csv` name, `mu` only `with_mu`.
+fn csv_columns(with_mu: bool) -> impl Iterator<Item = (&'static str, RunSpec)> {
+    RunColumn::ALL
+        .iter()
+        .filter(move |&&c| with_mu || c != RunColumn::Mu)
+        .filter_map(|c| {
+            let spec = c.spec();
+            Some((spec.csv?, spec))
+        })
+}
+
+/// The header of `gggv.csv` (without its line end): the `csv` names of the [`RunColumn`]s,
+/// `mu` only `with_mu` ([`csv_has_mu`]).
+pub fn csv_header(with_mu: bool) -> String {
+    csv_columns(with_mu)
+        .map(|(name, _)| name)
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
 /// `gggv.csv`: one row per run in grid order (for an adaptive sweep: slices in grid order,
-/// every run of a slice, probes included, sorted by a_x). Numbers use Rust's shortest
-/// round-trip form, so they read back to the same f64; a missing value is an empty field.
-/// The `mu` column (after `gz_mps2`) is there only for a grid with μ other than the single 1
-/// ([`csv_has_mu`]), so a plain sweep keeps [`CSV_HEADER`].
+/// every run of a slice, probes included, sorted by a_x), in the columns of [`csv_header`].
+/// Numbers use Rust's shortest round-trip form, so they read back to the same f64; a missing
+/// value is an empty field. The `mu` column (after `gz_mps2`) is there only for a grid with
+/// μ other than the single 1 ([`csv_has_mu`]).
 pub fn to_csv(result: &SweepResult) -> String {
     let with_mu = csv_has_mu(result);
+    let specs: Vec<RunSpec> = csv_columns(with_mu).map(|(_, spec)| spec).collect();
     let mut s = String::with_capacity(96 * (result.runs.len() + 1));
-    s.push_str(if with_mu { CSV_HEADER_MU } else { CSV_HEADER });
+    s.push_str(&csv_header(with_mu));
     s.push('\n');
-    let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
     for r in &result.runs {
-        let t = &r.target;
-        let _ = write!(s, "{},", t.gz_mps2);
-        if with_mu {
-            let _ = write!(s, "{},", t.mu);
+        for (i, spec) in specs.iter().enumerate() {
+            if i > 0 {
+                s.push(',');
+            }
+            spec.get.write_text(r, &mut s);
         }
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{},{}",
-            t.v_mps,
-            t.ax_mps2,
-            opt(r.ay_corr_mps2),
-            opt(r.ay_body_mps2),
-            opt(r.beta_rad),
-            opt(r.kappa_mps2_per_rad),
-            r.status.as_str(),
-            r.steps,
-            r.simulated_s
-        );
+        s.push('\n');
     }
     s
 }
@@ -217,6 +217,21 @@ mod tests {
         let back = from_json(&to_json(&result), "gggv.json").unwrap();
         assert_eq!(back, result);
         assert_eq!(to_csv(&back), to_csv(&result));
+    }
+
+    /// The headers of `gggv.csv`, pinned: the file is read by other tools.
+    #[test]
+    fn the_csv_keeps_its_columns() {
+        assert_eq!(
+            csv_header(false),
+            "gz_mps2,v_mps,ax_mps2,ay_max_mps2,ay_body_mps2,beta_rad,kappa_mps2_per_rad,status,\
+             steps,simulated_s"
+        );
+        assert_eq!(
+            csv_header(true),
+            "gz_mps2,mu,v_mps,ax_mps2,ay_max_mps2,ay_body_mps2,beta_rad,kappa_mps2_per_rad,\
+             status,steps,simulated_s"
+        );
     }
 
     #[test]

@@ -1,7 +1,10 @@
 //! The result cube as files.
 //!
 //! - gggv's own files: [`to_csv`] (`gggv.csv`, one row per run) and [`to_json`] (`gggv.json`,
-//!   everything needed to reproduce the sweep).
+//!   everything needed to reproduce the sweep); of one run, [`timeseries_csv`] and
+//!   [`holds_csv`] (`gggv run`'s time series).
+//! - The [`columns`] of a run and of a time-series sample, one table each, which those CSV
+//!   files, the web page's records and the Python package's arrays read.
 //! - The formats downstream planners and lap-time tools read (`shared/formats/exports.md`),
 //!   chosen by [`Format`] and written by [`write_exports`] (to a folder) or [`export_files`]
 //!   (in memory, for the web page, which has no file system):
@@ -17,23 +20,27 @@
 //! reference layout needs the cube. All four describe one road surface and refuse a sweep
 //! over several friction scales μ.
 
+pub mod columns;
 mod gggv;
 pub mod ggv;
 pub mod mlts;
 mod npy;
 pub mod reference;
 mod slices;
+mod timeseries;
 pub mod tumrt;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
+pub use columns::{Get, RunColumn, SampleColumn};
 pub use gggv::{
-    csv_has_mu, from_json, part_file_name, part_from_json, part_to_json, to_csv, to_json, Summary,
-    CSV_HEADER, CSV_HEADER_MU, JSON_FORMAT, JSON_VERSION, PART_FORMAT,
+    csv_has_mu, csv_header, from_json, part_file_name, part_from_json, part_to_json, to_csv,
+    to_json, Summary, JSON_FORMAT, JSON_VERSION, PART_FORMAT,
 };
 pub use slices::Frame;
+pub use timeseries::{holds_csv, timeseries_csv};
 
 use crate::error::{Error, Result};
 use crate::sweep::SweepResult;

@@ -13,7 +13,7 @@ use std::time::Instant;
 use clap::builder::{EnumValueParser, PossibleValue, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use gggv::export::{self, Summary};
-use gggv::maneuver::{LimitMethod, Procedure, RunResult, Target, TimeSeries, Verdict};
+use gggv::maneuver::{LimitMethod, Procedure, RunResult, Target, Verdict};
 use gggv::model::FrictionAxles;
 use gggv::registry;
 use gggv::setup::{Options, Range, Setup};
@@ -662,19 +662,13 @@ fn cmd_run(a: RunArgs) -> Result<(), String> {
     warn_about_step(&setup, target.v_mps, target.gz_mps2);
     prepare_out(&a.common.out)?;
     let (result, ts) = sweep::run_single(&setup, &target).map_err(err)?;
-    write(&a.common.out, "timeseries.csv", &timeseries_csv(&ts, None))?;
-    if !ts.holds.is_empty() {
-        let mut all = String::new();
-        for (k, h) in ts.holds.iter().enumerate() {
-            let csv = timeseries_csv(h, Some(k + 1));
-            // One header for all holds.
-            all.push_str(if k == 0 {
-                &csv
-            } else {
-                &csv[csv.find('\n').map_or(0, |n| n + 1)..]
-            });
-        }
-        write(&a.common.out, "holds.csv", &all)?;
+    write(
+        &a.common.out,
+        "timeseries.csv",
+        &export::timeseries_csv(&ts),
+    )?;
+    if let Some(holds) = export::holds_csv(&ts) {
+        write(&a.common.out, "holds.csv", &holds)?;
     }
     print_run(&result);
     Ok(())
@@ -754,48 +748,6 @@ fn print_run(r: &RunResult) {
             h.held_s
         );
     }
-}
-
-/// The time series as CSV: one row per step, model signals last.
-fn timeseries_csv(ts: &TimeSeries, hold: Option<usize>) -> String {
-    use std::fmt::Write as _;
-    let mut s = String::from(if hold.is_some() { "hold," } else { "" });
-    s.push_str(
-        "t_s,phase,delta_rad,v_mps,ax_mps2,ay_mps2,yaw_rate_radps,beta_rad,torque_nm,ext_force_x_n,ext_force_z_n,yaw_err_radps,yaw_err_rate_radps2",
-    );
-    for n in &ts.signal_names {
-        s.push(',');
-        s.push_str(n);
-    }
-    s.push('\n');
-    let width = ts.signal_names.len();
-    for (i, x) in ts.samples.iter().enumerate() {
-        if let Some(k) = hold {
-            let _ = write!(s, "{k},");
-        }
-        let _ = write!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            x.t_s,
-            x.phase.as_str(),
-            x.delta_rad,
-            x.v_mps,
-            x.ax_mps2,
-            x.ay_mps2,
-            x.yaw_rate_radps,
-            x.beta_rad,
-            x.torque_nm,
-            x.ext_force_x_n,
-            x.ext_force_z_n,
-            x.yaw_err_radps,
-            x.yaw_err_rate_radps2
-        );
-        for v in &ts.signals[i * width..(i + 1) * width] {
-            let _ = write!(s, ",{v}");
-        }
-        s.push('\n');
-    }
-    s
 }
 
 #[cfg(test)]
