@@ -512,7 +512,7 @@ mod tests {
         let mus: Vec<f64> = records.iter().map(|r| Field::Mu.in_record(r)).collect();
         assert_eq!(&mus[..6], &[0.6; 6]);
         assert_eq!(&mus[12..], &[1.0; 6]);
-        assert!(csv.starts_with(export::CSV_HEADER_MU));
+        assert!(csv.starts_with(&export::csv_header(true)));
         // The validation model's circle of radius 20 μ at a_x = 0.
         for r in records.iter().filter(|r| Field::AxMps2.in_record(r) == 0.0) {
             let exact = ((20.0 * Field::Mu.in_record(r)).powi(2) - 4.0_f64).sqrt();

@@ -4,86 +4,23 @@
 //! enums), why a record's run stopped in the core's words (`stopSentence`), and the columns
 //! of a single run's time series and of its held-steering tests.
 
-use gggv::maneuver::{
-    Phase, RunResult, Sample, Status, StopDetail, StopReason, TimeSeries, Verdict,
-};
-use gggv::model::WHEELS;
+use gggv::export::columns::{wheels_of_mask, RunColumn};
+use gggv::maneuver::{Phase, RunResult, Status, StopDetail, StopReason, TimeSeries, Verdict};
 use serde::Serialize;
 use strum::{EnumCount, VariantArray, VariantNames};
 use wasm_bindgen::prelude::*;
 
-/// The values of a run's record, in record order: the one place the page's record layout is
-/// written. Rust reads it as `record[Field::X as usize]`, the page through `recordLayout()`
-/// (each field's name is its `RunResult`/`Target` JSON name, its offset its position here;
-/// `stop_t_s` and `stop_wheels` are `stop.t_s` and `stop.wheels`, the latter as a bit mask).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, strum::IntoStaticStr, VariantArray, EnumCount)]
-#[strum(serialize_all = "snake_case")]
-pub enum Field {
-    /// g̃ [m/s²].
-    GzMps2,
-    /// v [m/s].
-    VMps,
-    /// a_x [m/s²].
-    AxMps2,
-    /// The status code: the index of the status in `statusNames()` ([`Status`] order).
-    Status,
-    /// a_y,corr at the limit [m/s²] (NaN when none).
-    AyCorrMps2,
-    /// a_y in the body frame at the limit [m/s²] (NaN when none).
-    AyBodyMps2,
-    /// β at the limit [rad] (NaN when none).
-    BetaRad,
-    /// κ [m/s²/rad] (NaN when not measured).
-    KappaMps2PerRad,
-    /// Steps simulated.
-    Steps,
-    /// Time simulated [s].
-    SimulatedS,
-    /// μ.
-    Mu,
-    /// The stop-reason code: the index of the reason in `stopReasonNames()` ([`StopReason`]
-    /// order).
-    StopReason,
-    /// When the stop reason was first seen [s] (`stop.t_s`; NaN when the run has no
-    /// [`StopDetail`]).
-    #[strum(serialize = "stop_t_s")]
-    StopTS,
-    /// The wheels of the stop (`stop.wheels`) as a bit mask: bit i for `WHEELS[i]` (FL, FR,
-    /// RL, RR); 0 when none.
-    StopWheels,
-}
+/// A field of a run's record: the page's record of a run holds every column of the core's
+/// run table ([`RunColumn`], in its order, each as a number: missing values NaN, a status or
+/// stop reason its code, a flag 1 or 0, `stop_wheels` the bit mask of
+/// [`gggv::export::columns::wheel_mask`]). Rust
+/// reads it as `Field::X.in_record(record)`, the page through `recordLayout()` (each field's
+/// name is its `RunResult`/`Target` JSON name, `stop_t_s` and `stop_wheels` are `stop.t_s`
+/// and `stop.wheels`; its offset its position in the table).
+pub use gggv::export::RunColumn as Field;
 
 /// Values per run.
 pub const RECORD_STRIDE: usize = Field::COUNT;
-
-impl Field {
-    /// The field's value in the record of `r` (missing values as NaN).
-    pub fn of(self, r: &RunResult) -> f64 {
-        let t = &r.target;
-        let nan = f64::NAN;
-        match self {
-            Field::GzMps2 => t.gz_mps2,
-            Field::VMps => t.v_mps,
-            Field::AxMps2 => t.ax_mps2,
-            Field::Status => status_code(r.status),
-            Field::AyCorrMps2 => r.ay_corr_mps2.unwrap_or(nan),
-            Field::AyBodyMps2 => r.ay_body_mps2.unwrap_or(nan),
-            Field::BetaRad => r.beta_rad.unwrap_or(nan),
-            Field::KappaMps2PerRad => r.kappa_mps2_per_rad.unwrap_or(nan),
-            Field::Steps => r.steps as f64,
-            Field::SimulatedS => r.simulated_s,
-            Field::Mu => t.mu,
-            Field::StopReason => f64::from(r.stop_reason as u8),
-            Field::StopTS => r.stop.as_ref().map_or(nan, |d| d.t_s),
-            Field::StopWheels => r.stop.as_ref().map_or(0.0, |d| f64::from(wheel_mask(d))),
-        }
-    }
-
-    /// The field's value in `record` (one run's `RECORD_STRIDE` numbers).
-    pub fn in_record(self, record: &[f64]) -> f64 {
-        record[self as usize]
-    }
-}
 
 /// The status code of a record: the status's position in [`Status`] (and `statusNames()`).
 pub fn status_code(s: Status) -> f64 {
@@ -96,15 +33,6 @@ pub fn status_of(code: f64) -> Option<Status> {
     (code.is_finite() && code >= 0.0 && i as f64 == code)
         .then(|| <Status as VariantArray>::VARIANTS.get(i).copied())
         .flatten()
-}
-
-/// The wheels of `d` as a bit mask: bit i for `WHEELS[i]`.
-pub fn wheel_mask(d: &StopDetail) -> u8 {
-    WHEELS
-        .iter()
-        .enumerate()
-        .filter(|(_, w)| d.wheels.iter().any(|n| n == *w))
-        .fold(0, |m, (i, _)| m | 1 << i)
 }
 
 /// Why a record's run stopped, in the core's sentence ([`gggv::maneuver::stop_sentence`]):
@@ -125,19 +53,14 @@ pub fn sentence_of(reason: f64, t_s: f64, wheels: f64) -> Option<String> {
     let mask = if wheels.is_finite() { wheels as u32 } else { 0 };
     let detail = t_s.is_finite().then(|| StopDetail {
         t_s,
-        wheels: WHEELS
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| mask & (1 << i) != 0)
-            .map(|(_, w)| w.to_string())
-            .collect(),
+        wheels: wheels_of_mask(mask),
     });
     Some(gggv::maneuver::stop_sentence(reason, detail.as_ref()))
 }
 
 /// Appends the record of `r`.
 pub fn push(out: &mut Vec<f64>, r: &RunResult) {
-    out.extend(Field::VARIANTS.iter().map(|f| f.of(r)));
+    out.extend(RunColumn::numbers(r));
 }
 
 /// The phase code of [`SingleRun::phase`]: the phase's position in [`Phase`] (and
@@ -161,7 +84,7 @@ struct Layout {
 /// names being the fields' `RunResult`/`Target` JSON names (`gz_mps2`, `status`, `mu`, …).
 #[wasm_bindgen(js_name = recordLayout)]
 pub fn record_layout() -> String {
-    let fields: Vec<&'static str> = Field::VARIANTS.iter().map(|&f| f.into()).collect();
+    let fields: Vec<&'static str> = Field::ALL.iter().map(|f| f.spec().name).collect();
     let layout = Layout {
         stride: RECORD_STRIDE,
         offsets: fields.iter().enumerate().map(|(i, &n)| (n, i)).collect(),
@@ -251,54 +174,19 @@ pub fn holds_flat(r: &RunResult, ts: &TimeSeries) -> Vec<f64> {
     out
 }
 
-/// The columns of a [`SingleRun`], in column order: each named by its `Sample` JSON name.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, strum::IntoStaticStr, VariantArray, EnumCount)]
-#[strum(serialize_all = "snake_case")]
-pub enum Column {
-    /// Time [s].
-    #[strum(serialize = "t_s")]
-    TS,
-    /// Steering request δ [rad].
-    DeltaRad,
-    /// Body a_y [m/s²].
-    AyMps2,
-    /// Yaw error e [rad/s].
-    YawErrRadps,
-    /// Speed [m/s].
-    VMps,
-    /// PID torque [N·m].
-    TorqueNm,
-    /// External force along x [N].
-    #[strum(serialize = "ext_force_x_n")]
-    ExtForceXN,
-    /// Body a_x [m/s²].
-    AxMps2,
-    /// Yaw-error rate ė [rad/s²].
-    YawErrRateRadps2,
-}
-
-impl Column {
-    /// The column's value in sample `s`.
-    pub fn of(self, s: &Sample) -> f64 {
-        match self {
-            Column::TS => s.t_s,
-            Column::DeltaRad => s.delta_rad,
-            Column::AyMps2 => s.ay_mps2,
-            Column::YawErrRadps => s.yaw_err_radps,
-            Column::VMps => s.v_mps,
-            Column::TorqueNm => s.torque_nm,
-            Column::ExtForceXN => s.ext_force_x_n,
-            Column::AxMps2 => s.ax_mps2,
-            Column::YawErrRateRadps2 => s.yaw_err_rate_radps2,
-        }
-    }
-}
+/// A column of a [`SingleRun`]: the page's time series holds every column of the core's
+/// sample table ([`SampleColumn`], in its order, each as a number: the phase its code), named
+/// by its `Sample` JSON name (`columnNames()`).
+pub use gggv::export::SampleColumn as Column;
 
 /// Collects the columns of `ts`.
 pub fn series(r: &RunResult, ts: &TimeSeries) -> SingleRun {
-    let columns = Column::VARIANTS
+    let columns = Column::ALL
         .iter()
-        .map(|c| ts.samples.iter().map(|s| c.of(s)).collect())
+        .map(|c| {
+            let get = c.spec().get;
+            ts.samples.iter().map(|s| get.number(s)).collect()
+        })
         .collect();
     SingleRun {
         result: serde_json::to_string(r).expect("serialises"),
@@ -332,9 +220,9 @@ impl SingleRun {
     /// Column names, in the order of [`SingleRun::column`].
     #[wasm_bindgen(js_name = columnNames)]
     pub fn column_names() -> Vec<String> {
-        Column::VARIANTS
+        Column::ALL
             .iter()
-            .map(|&c| <&str>::from(c).to_string())
+            .map(|c| c.spec().name.to_string())
             .collect()
     }
 
@@ -358,7 +246,8 @@ impl SingleRun {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use gggv::model::FrictionAxles;
+    use gggv::export::columns::wheel_mask;
+    use gggv::model::{FrictionAxles, WHEELS};
 
     /// serde's JSON spelling of a unit variant.
     fn serde_name<T: Serialize>(v: &T) -> String {
@@ -451,6 +340,7 @@ mod tests {
             };
             let expected = match value {
                 serde_json::Value::String(s) => names.iter().position(|n| n == s).unwrap() as f64,
+                serde_json::Value::Bool(b) => f64::from(u8::from(*b)),
                 serde_json::Value::Array(wheels) => wheels
                     .iter()
                     .map(|w| 1 << WHEELS.iter().position(|n| w == n).unwrap())
@@ -464,7 +354,8 @@ mod tests {
         assert_eq!(Field::Status.in_record(&record), 0.0, "understeer");
     }
 
-    /// The time-series columns are named by the `Sample` JSON fields they hold.
+    /// The time-series columns are named by the `Sample` JSON fields they hold (the phase as
+    /// its code, its index in `phaseNames()`).
     #[test]
     fn the_columns_name_the_samples_json_fields() {
         let setup = gggv::setup::Setup::from_text(
@@ -487,7 +378,12 @@ mod tests {
             assert_eq!(column.len(), n, "{name}");
             for (k, s) in ts.samples.iter().enumerate().step_by(n / 7) {
                 let json = serde_json::to_value(s).unwrap();
-                let v = json[name.as_str()].as_f64();
+                let v = match &json[name.as_str()] {
+                    serde_json::Value::String(p) => {
+                        phase_names().iter().position(|n| n == p).map(|i| i as f64)
+                    }
+                    v => v.as_f64(),
+                };
                 assert_eq!(v, Some(column[k]), "{name} of sample {k}");
             }
         }
@@ -532,6 +428,32 @@ mod tests {
             }
             assert!(!js.contains("recordStride"));
         }
+    }
+
+    /// Every record field the page reads by name (`F.name` in main.js, `layout.offsets.name`
+    /// in the worker) is one `recordLayout()` names.
+    #[test]
+    fn the_page_reads_fields_of_the_layout() {
+        let layout: serde_json::Value = serde_json::from_str(&record_layout()).unwrap();
+        let mut read = 0;
+        for (js, prefix) in [
+            (include_str!("../../main.js"), "F."),
+            (include_str!("../../sweep-worker.js"), "layout.offsets."),
+        ] {
+            for (at, _) in js.match_indices(prefix) {
+                if js[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_' || c == '.') {
+                    continue; // Part of a longer name.
+                }
+                let rest = &js[at + prefix.len()..];
+                let end = rest
+                    .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                    .unwrap_or(rest.len());
+                let name = &rest[..end];
+                assert!(layout["offsets"].get(name).is_some(), "{prefix}{name}");
+                read += 1;
+            }
+        }
+        assert!(read > 10, "{read} fields read");
     }
 
     /// Runs one point of MF52 (with its time series).
