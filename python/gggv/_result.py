@@ -9,25 +9,19 @@ import numpy as np
 
 from . import _gggv
 
-# Result variables: (name, gggv.csv column, units, long name).
-VARIABLES = (
-    ("ay_max", "ay_max_mps2", "m/s^2",
-     "largest open-loop-stable lateral acceleration a_y,corr = a_y cos(beta) - a_x sin(beta)"),
-    ("ay_body", "ay_body_mps2", "m/s^2", "body-frame lateral acceleration at the limit"),
-    ("beta", "beta_rad", "rad", "side-slip angle at the limit"),
-    ("kappa", "kappa_mps2_per_rad", "m/s^2/rad", "lateral-acceleration gain d a_y / d delta"),
-    ("status", "status", "", "how the run ended: understeer, oversteer, infeasible or failed"),
-    ("steps", "steps", "1", "model steps of the run (held-steering tests included)"),
-    ("simulated_s", "simulated_s", "s", "simulated time of the run"),
-)
+# The core's run columns that Python holds, from its one column table (the Rust core's
+# `export::columns`): (name, gggv.csv column or None, units, long name, grid axis?).
+_RUN_COLUMNS = tuple(_gggv.run_columns())
+
+# Result variables: (name, gggv.csv column, units, long name): gggv.csv's columns besides
+# the grid axes.
+VARIABLES = tuple((n, csv, u, long) for n, csv, u, long, axis in _RUN_COLUMNS if csv and not axis)
 
 # Grid axes: (name, gggv.csv column, units, long name), in grid order (g~ slowest).
-AXES = (
-    ("gz", "gz_mps2", "m/s^2", "total vertical acceleration g~ (9.81 = flat road)"),
-    ("mu", "mu", "1", "friction scale (1 = the model as parametrised)"),
-    ("v", "v_mps", "m/s", "speed"),
-    ("ax", "ax_mps2", "m/s^2", "longitudinal acceleration a_x"),
-)
+AXES = tuple((n, csv, u, long) for n, csv, u, long, axis in _RUN_COLUMNS if axis)
+
+# Every column's long name by its name.
+_LONG_NAMES = {n: long for n, _csv, _u, long, _axis in _RUN_COLUMNS}
 
 
 def _require(module: str, extra: str):
@@ -210,8 +204,7 @@ class Result:
                 attrs["units"] = units
             data[name] = (dims, getattr(self, name).reshape(shape), attrs)
         if self.is_adaptive:
-            data["adaptive"] = (dims, self.adaptive, {
-                "long_name": "probe of the adaptive a_x refinement (False: a coarse grid point)"})
+            data["adaptive"] = (dims, self.adaptive, {"long_name": _LONG_NAMES["adaptive"]})
         return xr.Dataset(data, coords=coords, attrs=self._attrs())
 
     def to_dataframe(self):

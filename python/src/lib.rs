@@ -13,8 +13,8 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::Duration;
 
-use gggv::export;
-use gggv::maneuver::{Procedure, RunResult, Target, TimeSeries};
+use gggv::export::{self, Get, RunColumn, SampleColumn};
+use gggv::maneuver::{Procedure, Target, TimeSeries};
 use gggv::model::FrictionAxles;
 use gggv::setup::{Options, Range, Setup};
 use gggv::share;
@@ -395,8 +395,30 @@ struct PySweepResult {
     inner: Arc<SweepResult>,
 }
 
-fn nan(x: Option<f64>) -> f64 {
-    x.unwrap_or(f64::NAN)
+/// One column of `rows` for Python: a float64 array (NaN where a value is missing), a
+/// uint64 array of whole numbers, a bool array of flags, or a list of names.
+fn column<'py, T>(py: Python<'py>, get: &Get<T>, rows: &[T]) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match get {
+        Get::Number(f) => rows
+            .iter()
+            .map(|x| f(x).unwrap_or(f64::NAN))
+            .collect::<Vec<f64>>()
+            .into_pyarray(py)
+            .into_any(),
+        Get::Whole(f) => rows
+            .iter()
+            .map(f)
+            .collect::<Vec<u64>>()
+            .into_pyarray(py)
+            .into_any(),
+        Get::Flag(f) => rows
+            .iter()
+            .map(f)
+            .collect::<Vec<bool>>()
+            .into_pyarray(py)
+            .into_any(),
+        Get::Code(f) => PyList::new(py, rows.iter().map(|x| f(x).1))?.into_any(),
+    })
 }
 
 #[pymethods]
@@ -493,36 +515,16 @@ impl PySweepResult {
             .is_ok_and(|o| *o.get().inner == *self.inner)
     }
 
-    /// Every run's values as numpy arrays, in gggv.csv's row order (missing values NaN).
+    /// Every run's values as numpy arrays, in gggv.csv's row order (missing values NaN), by
+    /// their Python names: the core's run columns that have one ([`RunColumn`]).
     fn columns<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let runs = &self.inner.runs;
         let d = PyDict::new(py);
-        let f = |get: &dyn Fn(&RunResult) -> f64| -> Vec<f64> { runs.iter().map(get).collect() };
-        let t = |get: &dyn Fn(&Target) -> f64| -> Vec<f64> {
-            runs.iter().map(|r| get(&r.target)).collect()
-        };
-        d.set_item("gz", t(&|t| t.gz_mps2).into_pyarray(py))?;
-        d.set_item("mu", t(&|t| t.mu).into_pyarray(py))?;
-        d.set_item("v", t(&|t| t.v_mps).into_pyarray(py))?;
-        d.set_item("ax", t(&|t| t.ax_mps2).into_pyarray(py))?;
-        d.set_item("ay_max", f(&|r| nan(r.ay_corr_mps2)).into_pyarray(py))?;
-        d.set_item("ay_body", f(&|r| nan(r.ay_body_mps2)).into_pyarray(py))?;
-        d.set_item("ay_vf", f(&|r| nan(r.ay_vf_mps2)).into_pyarray(py))?;
-        d.set_item("beta", f(&|r| nan(r.beta_rad)).into_pyarray(py))?;
-        d.set_item("kappa", f(&|r| nan(r.kappa_mps2_per_rad)).into_pyarray(py))?;
-        d.set_item(
-            "delta_rate",
-            f(&|r| nan(r.delta_rate_radps)).into_pyarray(py),
-        )?;
-        d.set_item("simulated_s", f(&|r| r.simulated_s).into_pyarray(py))?;
-        let steps: Vec<u64> = runs.iter().map(|r| r.steps).collect();
-        d.set_item("steps", steps.into_pyarray(py))?;
-        let adaptive: Vec<bool> = runs.iter().map(|r| r.adaptive).collect();
-        d.set_item("adaptive", adaptive.into_pyarray(py))?;
-        let status: Vec<&str> = runs.iter().map(|r| r.status.as_str()).collect();
-        d.set_item("status", PyList::new(py, status)?)?;
-        let stop: Vec<&str> = runs.iter().map(|r| r.stop_reason.as_str()).collect();
-        d.set_item("stop_reason", PyList::new(py, stop)?)?;
+        for c in RunColumn::ALL {
+            let spec = c.spec();
+            if let Some(name) = spec.python {
+                d.set_item(name, column(py, &spec.get, &self.inner.runs)?)?;
+            }
+        }
         Ok(d)
     }
 
@@ -709,57 +711,24 @@ fn merge_shards(parts: Vec<String>) -> PyResult<PySweepResult> {
     })
 }
 
-/// A time series as a dict of columns (the columns of the CLI's timeseries.csv, then the
-/// model's signals by name), with the column order under "columns".
+/// A time series as a dict of columns (the columns of the CLI's timeseries.csv: the core's
+/// sample columns ([`SampleColumn`]), then the model's signals by name), with the column
+/// order under "columns".
 fn series_dict<'py>(py: Python<'py>, ts: &TimeSeries) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let s = &ts.samples;
-    let col =
-        |get: &dyn Fn(&gggv::maneuver::Sample) -> f64| -> Vec<f64> { s.iter().map(get).collect() };
-    let mut order: Vec<String> = Vec::new();
-    let mut put = |name: &str, values: Bound<'py, PyAny>| -> PyResult<()> {
-        order.push(name.to_string());
-        d.set_item(name, values)
-    };
-    put("t_s", col(&|x| x.t_s).into_pyarray(py).into_any())?;
-    let phases: Vec<&str> = s.iter().map(|x| x.phase.as_str()).collect();
-    put("phase", PyList::new(py, phases)?.into_any())?;
-    put(
-        "delta_rad",
-        col(&|x| x.delta_rad).into_pyarray(py).into_any(),
-    )?;
-    put("v_mps", col(&|x| x.v_mps).into_pyarray(py).into_any())?;
-    put("ax_mps2", col(&|x| x.ax_mps2).into_pyarray(py).into_any())?;
-    put("ay_mps2", col(&|x| x.ay_mps2).into_pyarray(py).into_any())?;
-    put(
-        "yaw_rate_radps",
-        col(&|x| x.yaw_rate_radps).into_pyarray(py).into_any(),
-    )?;
-    put("beta_rad", col(&|x| x.beta_rad).into_pyarray(py).into_any())?;
-    put(
-        "torque_nm",
-        col(&|x| x.torque_nm).into_pyarray(py).into_any(),
-    )?;
-    put(
-        "ext_force_x_n",
-        col(&|x| x.ext_force_x_n).into_pyarray(py).into_any(),
-    )?;
-    put(
-        "ext_force_z_n",
-        col(&|x| x.ext_force_z_n).into_pyarray(py).into_any(),
-    )?;
-    put(
-        "yaw_err_radps",
-        col(&|x| x.yaw_err_radps).into_pyarray(py).into_any(),
-    )?;
-    put(
-        "yaw_err_rate_radps2",
-        col(&|x| x.yaw_err_rate_radps2).into_pyarray(py).into_any(),
-    )?;
+    let mut order: Vec<&str> = Vec::new();
+    for c in SampleColumn::ALL {
+        let spec = c.spec();
+        order.push(spec.name);
+        d.set_item(spec.name, column(py, &spec.get, &ts.samples)?)?;
+    }
     let width = ts.signal_names.len();
     for (j, name) in ts.signal_names.iter().enumerate() {
-        let values: Vec<f64> = (0..s.len()).map(|i| ts.signals[i * width + j]).collect();
-        put(name, values.into_pyarray(py).into_any())?;
+        let values: Vec<f64> = (0..ts.samples.len())
+            .map(|i| ts.signals[i * width + j])
+            .collect();
+        order.push(name);
+        d.set_item(name, values.into_pyarray(py))?;
     }
     d.set_item("columns", order)?;
     Ok(d)
@@ -809,6 +778,38 @@ fn export_formats() -> Vec<&'static str> {
     export::Format::NAMES.to_vec()
 }
 
+/// A run column for Python: (name, gggv.csv column or None, units, long name, whether it is
+/// a grid axis).
+type RunColumnRow = (
+    &'static str,
+    Option<&'static str>,
+    &'static str,
+    &'static str,
+    bool,
+);
+
+/// The core's run columns that Python holds, in column order ([`RunColumnRow`]): the names
+/// of `SweepResult.columns()` and the units and long names of the xarray views.
+#[pyfunction]
+fn run_columns() -> Vec<RunColumnRow> {
+    RunColumn::ALL
+        .iter()
+        .map(|c| c.spec())
+        .filter_map(|s| Some((s.python?, s.csv, s.unit, s.long_name, s.axis)))
+        .collect()
+}
+
+/// The core's time-series columns, in column order (the first of timeseries.csv and of
+/// `run_single`'s series): (name, units, long name).
+#[pyfunction]
+fn sample_columns() -> Vec<(&'static str, &'static str, &'static str)> {
+    SampleColumn::ALL
+        .iter()
+        .map(|c| c.spec())
+        .map(|s| (s.name, s.unit, s.long_name))
+        .collect()
+}
+
 #[pymodule]
 fn _gggv(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySetup>()?;
@@ -819,6 +820,8 @@ fn _gggv(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(merge_shards, m)?)?;
     m.add_function(wrap_pyfunction!(models, m)?)?;
     m.add_function(wrap_pyfunction!(export_formats, m)?)?;
+    m.add_function(wrap_pyfunction!(run_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(sample_columns, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -158,6 +158,23 @@ def test_run_has_the_clis_time_series(cli, tmp_path):
     assert float(line.split("=")[1].split()[0]) == ours.attrs["ay_max"]
 
 
+def test_the_column_tables_are_the_clis_headers(cli, cli_sweep, tmp_path):
+    from gggv import _gggv
+    from gggv._result import AXES, VARIABLES
+
+    out = cli_sweep(*SWEEPS["validation-mu-adaptive"][0])
+    header = (out / "gggv.csv").read_text().splitlines()[0].split(",")
+    assert header == [c for _n, c, _u, _l in AXES + VARIABLES]
+    subprocess.run([str(cli), "run", "--model", "ocd-mf52", "--v", "40", "--out", str(tmp_path)],
+                   check=True, capture_output=True)
+    header = (tmp_path / "timeseries.csv").read_text().splitlines()[0].split(",")
+    names = [n for n, _u, _l in _gggv.sample_columns()]
+    assert header[:len(names)] == names and len(header) > len(names)
+    assert all(long for _n, _u, long in _gggv.sample_columns())
+    assert {n for n, *_ in _gggv.run_columns()} == set(gggv.sweep(
+        gggv.Setup(model="validation", v=40, gz=9.81, ax=0), progress=False).core.columns())
+
+
 def test_shard_parts_are_the_clis_and_merge_with_it(cli, cli_sweep, tmp_path):
     setup = gggv.Setup(model="validation")
     parts = [gggv._gggv.run_shard(setup, i, 3) for i in (1, 2, 3)]
