@@ -22,12 +22,8 @@ pub use gggv::export::RunColumn as Field;
 /// Values per run.
 pub const RECORD_STRIDE: usize = Field::COUNT;
 
-/// The status code of a record: the status's position in [`Status`] (and `statusNames()`).
-pub fn status_code(s: Status) -> f64 {
-    f64::from(s as u8)
-}
-
-/// The status of a status code (`None` for NaN, an unfinished run).
+/// The status of a record's status code, its position in [`Status`] and `statusNames()`
+/// (`None` for NaN, an unfinished run).
 pub fn status_of(code: f64) -> Option<Status> {
     let i = code as usize;
     (code.is_finite() && code >= 0.0 && i as f64 == code)
@@ -286,7 +282,7 @@ mod tests {
         assert!(stop_reason_names().contains(&"no_steady_state".to_string()));
         assert_eq!(FrictionAxles::NAMES, ["both", "front", "rear"]);
         for (i, &s) in <Status as VariantArray>::VARIANTS.iter().enumerate() {
-            assert_eq!(status_code(s), i as f64);
+            assert_eq!(f64::from(s as u8), i as f64);
             assert_eq!(status_of(i as f64), Some(s));
         }
         assert_eq!(status_of(f64::NAN), None);
