@@ -426,30 +426,39 @@ mod tests {
         }
     }
 
-    /// Every record field the page reads by name (`F.name` in main.js, `layout.offsets.name`
-    /// in the worker) is one `recordLayout()` names.
+    /// Every record field the page reads by name (`F.name`, `core.F.name`,
+    /// `layout.offsets.name` in any of www/*.js) is one `recordLayout()` names.
     #[test]
     fn the_page_reads_fields_of_the_layout() {
         let layout: serde_json::Value = serde_json::from_str(&record_layout()).unwrap();
-        let mut read = 0;
-        for (js, prefix) in [
-            (include_str!("../../main.js"), "F."),
-            (include_str!("../../sweep-worker.js"), "layout.offsets."),
-        ] {
-            for (at, _) in js.match_indices(prefix) {
-                if js[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_' || c == '.') {
-                    continue; // Part of a longer name.
+        let www = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let mut read = Vec::new();
+        for entry in std::fs::read_dir(&www).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_none_or(|e| e != "js") {
+                continue;
+            }
+            let js = std::fs::read_to_string(&path).unwrap();
+            for prefix in ["F.", "offsets."] {
+                for (at, _) in js.match_indices(prefix) {
+                    if js[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_') {
+                        continue; // The end of a longer name.
+                    }
+                    let rest = &js[at + prefix.len()..];
+                    let end = rest
+                        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                        .unwrap_or(rest.len());
+                    let name = &rest[..end];
+                    let file = path.file_name().unwrap().to_string_lossy();
+                    assert!(
+                        layout["offsets"].get(name).is_some(),
+                        "{file} reads {prefix}{name}, which no record has"
+                    );
+                    read.push(name.to_string());
                 }
-                let rest = &js[at + prefix.len()..];
-                let end = rest
-                    .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
-                    .unwrap_or(rest.len());
-                let name = &rest[..end];
-                assert!(layout["offsets"].get(name).is_some(), "{prefix}{name}");
-                read += 1;
             }
         }
-        assert!(read > 10, "{read} fields read");
+        assert!(read.iter().any(|n| n == "status"), "{read:?}");
     }
 
     /// Runs one point of MF52 (with its time series).
