@@ -102,7 +102,7 @@ pub fn pick_kappa(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::records::{push, status_code};
+    use crate::records::{push, status_of, Field};
     use gggv::maneuver::{RunResult, Status, StopReason, Target};
 
     fn record(v: f64, ax: f64, status: Status, ay: Option<f64>) -> Vec<f64> {
@@ -129,7 +129,7 @@ mod tests {
         };
         let mut out = Vec::new();
         push(&mut out, &r);
-        assert_eq!(out[3], status_code(status));
+        assert_eq!(status_of(Field::Status.in_record(&out)), Some(status));
         out
     }
 
