@@ -7,11 +7,11 @@
 //! It uses the driver only as the plain held-steering test, without the stability
 //! search: the default procedure's settle (external forces ramped in, the speed PID holding v),
 //! then the gain-test phase with its step Δδ = δ rising over 4 s and held until 54 s after the
-//! gain test began (`step_read_s`), with the steadiness check off
-//! (`step_steady_ay_rate_mps3 = 0`, `step_hold_max_s = 0`) and tolerances so loose
-//! (`step_test_v_tol_mps = 5`, `step_test_ax_tol_mps2 = 50`) that the test never restarts
+//! gain test began (`gain_test.read_s`), with the steadiness check off
+//! (`gain_test.steady_ay_rate_mps3 = 0`, `gain_test.hold_max_s = 0`) and tolerances so loose
+//! (`gain_test.v_tol_mps = 5`, `gain_test.ax_tol_mps2 = 50`) that the test never restarts
 //! (5 m/s is also the speed loss that ends a run). After the read the driver would ramp; a
-//! `delta_max_rad` of 1e-6 ends that ramp at its first sample (the ramp starts at Δδ), so each
+//! `stop.delta_max_rad` of 1e-6 ends that ramp at its first sample (the ramp starts at Δδ), so each
 //! run stops right after the hold (its last sample, which the driver marks `stopped`, is the
 //! hold's last). Only the hold's samples are judged, here and not by the driver:
 //!
@@ -99,18 +99,18 @@ struct Hold {
 fn hold(setup: &Setup, t: &Target, delta: f64) -> Hold {
     let mut s = setup.clone();
     let m = &mut s.maneuver;
-    m.stability_search = false;
-    m.step_delta_rad = delta;
-    m.step_rise_s = RISE_S;
-    m.step_read_s = HOLD_S;
-    m.step_hold_max_s = 0.0;
-    m.step_steady_ay_rate_mps3 = 0.0;
-    m.step_test_v_tol_mps = 5.0;
-    m.step_test_ax_tol_mps2 = 50.0;
+    m.search.enabled = false;
+    m.gain_test.delta_rad = delta;
+    m.gain_test.rise_s = RISE_S;
+    m.gain_test.read_s = HOLD_S;
+    m.gain_test.hold_max_s = 0.0;
+    m.gain_test.steady_ay_rate_mps3 = 0.0;
+    m.gain_test.v_tol_mps = 5.0;
+    m.gain_test.ax_tol_mps2 = 50.0;
     // The ramp after the read starts at δ > 1e-6 and ends at its first sample.
-    m.delta_max_rad = 1e-6;
+    m.stop.delta_max_rad = 1e-6;
     // Settle, the hold, and a margin for the wait of a car that drifts after the read.
-    m.t_max_s = HOLD_S + 30.0;
+    m.stop.t_max_s = HOLD_S + 30.0;
     let (r, ts) = sweep::run_single(&s, t).unwrap();
     judge(&ts, t, delta, r.stop_reason.as_str())
 }

@@ -637,7 +637,7 @@ fn hold(p: Params, ax: f64, delta: f64, hold_s: f64, r_ref: f64) -> (Vec<HoldSam
         .unwrap()
         .component_mul(&s);
     let settings = ManeuverSettings::default();
-    let (kp, ki) = (settings.pid_kp, settings.pid_ki);
+    let (kp, ki) = (settings.speed.kp_nm_per_mps, settings.speed.ki_nm_per_m);
     let mut model = SingleTrack::new(p);
     let mut integral = 0.0;
     let n_ramp = (20.0 / DT_S) as usize;

@@ -221,8 +221,8 @@ fn limits_do_not_depend_on_the_step() {
     let base = mf52();
     let mut fine = mf52();
     fine.maneuver.dt_s = base.maneuver.dt_s / 2.0;
-    fine.maneuver.substep_margin = base.maneuver.substep_margin / 2.0;
-    fine.maneuver.step_tol = base.maneuver.step_tol / 2.0;
+    fine.maneuver.integration.substep_margin = base.maneuver.integration.substep_margin / 2.0;
+    fine.maneuver.integration.step_tol = base.maneuver.integration.step_tol / 2.0;
     for (v, gz, ax) in points {
         let t = target(v, gz, ax);
         let (a, _) = sweep::run_single(&base, &t).unwrap();

@@ -94,7 +94,7 @@ pub const OCD_STEP_LIMIT: StepLimit = StepLimit {
 /// gggv starts the PID at once on the validation model, which has no start-up transient (the
 /// 0.1 s coast of the reference only costs a speed error the PID must recover).
 fn validation_tuning(m: &mut ManeuverSettings) {
-    m.wait_pid_s = 0.0;
+    m.speed.wait_s = 0.0;
 }
 
 /// The double-track model keeps the 0.1 s coast, which its lagged wheel speeds need to
@@ -102,7 +102,7 @@ fn validation_tuning(m: &mut ManeuverSettings) {
 /// settle slowly to the last digits: 1e-3 changes a_y,max by < 1e-6 relative against 1e-5 at
 /// a_x = 0, for 20 % fewer steps.
 fn ocd_tuning(m: &mut ManeuverSettings) {
-    m.settle_ax_tol_mps2 = 1e-3;
+    m.settle.ax_tol_mps2 = 1e-3;
 }
 
 /// An OCD entry over a built-in parameter set (2 ms step: accurate to 80 m/s, see the

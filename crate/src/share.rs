@@ -10,6 +10,11 @@
 //! as its differences from the built-in parameter set of the same tire and aero model
 //! (`"ocd": {"base": "ocd-mf52", "set": {…}}`), or whole when no built-in set has its
 //! combination; the pinned setup "A" of a comparison is under `"compare"`, written the same way.
+//!
+//! Since the manoeuvre's settings are grouped by phase (`maneuver.settle.max_s`), every link
+//! is `v3=`: the same JSON with the grouped keys, always compressed. `v1=` and `v2=` links
+//! hold the flat keys of before (`maneuver.settle_max_s`); they read as ever, their keys moved
+//! to the groups ([`crate::maneuver::migrate_keys`]).
 
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 use base64::Engine as _;
@@ -21,9 +26,9 @@ use crate::model::ocd::BUILTIN_NAMES;
 use crate::model::OcdParams;
 use crate::setup::{Setup, OCD_FILE};
 
-/// The share-link format version this build writes for a link with a car file or a
-/// comparison (plain links stay version 1), and the newest it reads.
-pub const VERSION: u32 = 2;
+/// The share-link format version this build writes (grouped manoeuvre keys, compressed),
+/// and the newest it reads.
+pub const VERSION: u32 = 3;
 
 /// The most bytes a compressed link may inflate to (a bomb is refused, not expanded).
 const MAX_INFLATED: usize = 8 << 20;
@@ -177,8 +182,7 @@ pub fn encode(setup: &Setup, view: &View) -> Result<String> {
     })
 }
 
-/// The fragment (without `#`) of a whole [`Link`]: `v1=` for a plain setup, `v2=`
-/// (compressed) when it carries a car file or a comparison.
+/// The fragment (without `#`) of a whole [`Link`]: `v3=` and the compressed JSON.
 pub fn encode_link(link: &Link) -> Result<String> {
     let mut out = payload(&link.setup)?;
     if link.view != View::default() {
@@ -190,14 +194,9 @@ pub fn encode_link(link: &Link) -> Result<String> {
     if let Some(a) = &link.compare {
         out.insert("compare".into(), Value::Object(payload(a)?));
     }
-    let compact = link.compare.is_none() && link.setup.model != OCD_FILE;
     let json = serde_json::to_string(&Value::Object(out)).expect("serialises");
-    Ok(if compact {
-        format!("v1={}", URL_SAFE_NO_PAD.encode(json))
-    } else {
-        let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 9);
-        format!("v2={}", URL_SAFE_NO_PAD.encode(packed))
-    })
+    let packed = miniz_oxide::deflate::compress_to_vec(json.as_bytes(), 9);
+    Ok(format!("v{VERSION}={}", URL_SAFE_NO_PAD.encode(packed)))
 }
 
 /// Reads a fragment (with or without the leading `#`). Every error says what was wrong.
@@ -237,11 +236,11 @@ pub fn decode_link(fragment: &str) -> Result<Link> {
                 "the data after 'v{version}=' is not valid base64 ({e})"
             ))
         })?;
-    if version == 2 {
+    if version >= 2 {
         bytes = miniz_oxide::inflate::decompress_to_vec_with_limit(&bytes, MAX_INFLATED).map_err(
             |e| {
                 share_error(format!(
-                    "the data after 'v2=' is not compressed as gggv compresses it ({})",
+                    "the data after 'v{version}=' is not compressed as gggv compresses it ({})",
                     match e.status {
                         miniz_oxide::inflate::TINFLStatus::HasMoreOutput =>
                             "it inflates to more than 8 MB",
@@ -309,7 +308,7 @@ mod tests {
     fn default_setup_gives_a_short_link_that_round_trips() {
         let s = Setup::default();
         let link = encode(&s, &View::default()).unwrap();
-        assert!(link.starts_with("v1=") && link.len() < 90, "{link}");
+        assert!(link.starts_with("v3=") && link.len() < 90, "{link}");
         assert_eq!(decode(&link).unwrap(), (s, View::default()));
     }
 
@@ -318,7 +317,7 @@ mod tests {
         let mut s = Setup::default();
         s.validation.mass_kg = 0.1 + 0.2; // not a short decimal
         s.grid.ax = Range::new(-25.0, 15.0, 11);
-        s.maneuver.target_ay_rate_mps3 = 0.5;
+        s.maneuver.ramp.target_ay_rate_mps3 = 0.5;
         let view = View {
             gz_index: 1,
             v_index: 2,
@@ -362,7 +361,7 @@ mod tests {
         s.ocd.set = car.to_json_map().into_iter().collect();
         s.grid.v = Range::new(30.0, 50.0, 2);
         let link = encode(&s, &View::default()).unwrap();
-        assert!(link.starts_with("v2=") && link.len() < 300, "{link}");
+        assert!(link.starts_with("v3=") && link.len() < 300, "{link}");
         let (back, _) = decode(&link).unwrap();
         assert_eq!(back, s);
         assert_eq!(back.ocd_params().unwrap(), car);
@@ -406,7 +405,7 @@ mod tests {
             compare: Some(a.clone()),
         };
         let text = encode_link(&link).unwrap();
-        assert!(text.starts_with("v2="), "{text}");
+        assert!(text.starts_with("v3="), "{text}");
         assert_eq!(decode_link(&text).unwrap(), link);
         // A bad pinned setup is named as such.
         let json = r#"{"model":"validation","compare":{"validation":{"mass_kg":-1}}}"#;

@@ -62,22 +62,22 @@ fn mf52_reference_procedure_1ms() {
 /// gain test) at 4 ms lands on the same value.
 #[test]
 fn mf52_gggv_default_procedure() {
-    let s = ManeuverSettings {
+    let mut s = ManeuverSettings {
         dt_s: 0.004,
-        wait_pid_s: 0.1,
         ..ManeuverSettings::default()
     };
+    s.speed.wait_s = 0.1;
     assert_close_to(&run("ocd-mf52", &s), 12.668517, 2e-3);
 }
 
 /// LINEAR with its default parameters diverges; the run must end `Failed`, not panic.
 #[test]
 fn diverging_linear_model_fails_the_run() {
-    let s = ManeuverSettings {
+    let mut s = ManeuverSettings {
         dt_s: 0.004,
-        wait_pid_s: 0.1,
         ..ManeuverSettings::default()
     };
+    s.speed.wait_s = 0.1;
     let r = run("ocd-linear", &s);
     assert_eq!(r.status, Status::Failed, "{r:?}");
     assert!(

@@ -119,7 +119,7 @@ test('the default sweep runs with threads and its CSV is byte-identical to the C
       return n;
     });
     assert.ok(inked > 5000, `only ${inked} inked pixels`);
-    assert.ok((await page.evaluate(() => location.hash)).startsWith('#v1='));
+    assert.ok((await page.evaluate(() => location.hash)).startsWith('#v3='));
     // Each chart downloads as SVG and PNG.
     for (const card of ['card-gg', 'card-kappa', 'card-3d']) {
       const [svg] = await Promise.all([page.waitForEvent('download'), page.click(`#${card} .svg`)]);
@@ -231,7 +231,7 @@ test('an edited setup round-trips through its share link in a fresh browser', as
       await waitState(page, ['done']);
       csv = await download(page, 'download-csv');
       link = page.url();
-      assert.match(link, /#v1=/);
+      assert.match(link, /#v3=/);
       assert.equal(csv, cliCsvFromJson(await download(page, 'download-json')));
       assert.match(csv.split('\n')[1], /^10,25,-30,/);
       assert.deepEqual(b.errors, []);
@@ -299,16 +299,16 @@ test('every setting has the core\'s words; the held-steering settings are editab
     assert.ok(labels.length > 60, `${labels.length} settings`);
     assert.deepEqual(labels.filter((t) => /^[a-z_]+\.[a-z_.]+/.test(t)), [], 'a label that is a raw key');
     const options = (id) => page.$$eval(`[id="${id}"] option`, (o) => o.map((x) => x.value));
-    assert.deepEqual(await options('f-maneuver.scoring'), ['last-stable', 'reference']);
-    assert.deepEqual(await options('f-maneuver.settle_signal'), ['speed', 'model-ax']);
+    assert.deepEqual(await options('f-maneuver.ramp.scoring'), ['last-stable', 'reference']);
+    assert.deepEqual(await options('f-maneuver.settle.signal'), ['speed', 'model-ax']);
     assert.deepEqual(await options('f-maneuver.procedure'), ['gggv', 'reference']);
-    assert.match(await page.textContent('[data-field="maneuver.hold.max_s"] label'), /Hold: longest.*\[s\]/);
-    await page.fill('[id="f-maneuver.hold.max_s"]', '-1');
-    assert.match(await page.locator('[data-field="maneuver.hold.max_s"] .error').textContent(), /maneuver\.hold\.max_s = -1: must be a finite number > 0/);
+    assert.match(await page.textContent('[data-field="maneuver.search.max_s"] label'), /Hold: longest.*\[s\]/);
+    await page.fill('[id="f-maneuver.search.max_s"]', '-1');
+    assert.match(await page.locator('[data-field="maneuver.search.max_s"] .error').textContent(), /maneuver\.search\.max_s = -1: must be a finite number > 0/);
     assert.equal(await page.isDisabled('#run'), true);
-    await page.fill('[id="f-maneuver.hold.max_s"]', '20');
+    await page.fill('[id="f-maneuver.search.max_s"]', '20');
     assert.equal(await page.isDisabled('#run'), false);
-    assert.equal(await page.textContent('[data-field="maneuver.hold.max_s"] .default'), 'default: 30');
+    assert.equal(await page.textContent('[data-field="maneuver.search.max_s"] .default'), 'default: 30');
     assert.deepEqual(b.errors, []);
   } finally {
     await b.close();
@@ -689,7 +689,7 @@ test('an own car file runs as `--model FILE.json`, its gggv.json alone reproduce
     assert.equal(csv, cliCsv(['--config', config]), 'the page\'s gggv.json carries the whole car');
     // The link holds the car as its one difference from the built-in MF52 set: short.
     hash = await page.evaluate(() => location.hash);
-    assert.match(hash, /^#v2=/);
+    assert.match(hash, /^#v3=/);
     assert.ok(hash.length < 400, `${hash.length} characters`);
     // A chart's download is named by its title, the model and the setup.
     const [png] = await Promise.all([page.waitForEvent('download'), page.click('#card-gg .png')]);
@@ -788,7 +788,7 @@ test('A/B: pin, change the mass, run: both envelopes, the difference view (the t
     assert.match(svg.suggestedFilename(), /^a_y,max\(B\) − a_y,max\(A\) at g̃ = 9\.81 m-s² - ocd-mf52 - v 30…50×2, ax -9…7×3, gz 9\.81 - setup [0-9a-f]{8}\.svg$/, svg.suggestedFilename());
     assert.match(fs.readFileSync(await svg.path(), 'utf8'), /^<svg[^>]*width="900"[\s\S]*Δa_y,max = B − A/);
     hash = await page.evaluate(() => location.hash);
-    assert.match(hash, /^#v2=/);
+    assert.match(hash, /^#v3=/);
     assert.deepEqual(b.errors, []);
   } finally {
     await b.close();

@@ -56,17 +56,17 @@ impl GainTest {
         let beta = libm::atan(o.q);
         self.ay.push(o.ay_vf);
         self.beta.push(beta);
-        let far = o.yaw_err_kin > s.yaw_err_max
-            || (beta - self.beta_at_start).abs() > s.hold.leave_beta_rad;
+        let far = o.yaw_err_kin > s.stop.yaw_err_max_radps
+            || (beta - self.beta_at_start).abs() > s.search.leave_beta_rad;
         // The car spun off (β or the yaw error moved far): it does not hold this step. A
         // response that only keeps growing may still settle in a turn (under hard braking
         // straight running can be unstable while turns are not); it is waited for.
-        if s.step_steady_ay_rate_mps3 > 0.0 && far {
+        if s.gain_test.steady_ay_rate_mps3 > 0.0 && far {
             return GainStep::Diverges;
         }
-        let steady = s.step_steady_ay_rate_mps3 <= 0.0 || self.steady(&o, s, n.window_s);
+        let steady = s.gain_test.steady_ay_rate_mps3 <= 0.0 || self.steady(&o, s, n.window_s);
         // gggv: the change of a_y over the step; the reference: a_y itself.
-        let base = match s.scoring {
+        let base = match s.ramp.scoring {
             Scoring::LastStable => self.ay_at_start,
             Scoring::Reference => 0.0,
         };
@@ -83,20 +83,20 @@ impl GainTest {
     }
 
     /// The response is steady: a_y cosβ's rate over the moving-mean window below
-    /// `step_steady_ay_rate_mps3`, and over each of the last two whole windows too, β's
-    /// below `step_steady_beta_rate_radps` over both, and the yaw error (against the
-    /// kinematic steady yaw rate) below `clean_peak_yaw_err_radps`.
+    /// `gain_test.steady_ay_rate_mps3`, and over each of the last two whole windows too, β's
+    /// below `gain_test.steady_beta_rate_radps` over both, and the yaw error (against the
+    /// kinematic steady yaw rate) below `search.clean_peak_yaw_err_radps`.
     fn steady(&self, o: &Signals, s: &ManeuverSettings, window_s: f64) -> bool {
-        let ay_tol = s.step_steady_ay_rate_mps3 * window_s;
-        let beta_tol = s.step_steady_beta_rate_radps * window_s;
+        let ay_tol = s.gain_test.steady_ay_rate_mps3 * window_s;
+        let beta_tol = s.gain_test.steady_beta_rate_radps * window_s;
         let (a1, a2) = self.ay.changes();
         let (b1, b2) = self.beta.changes();
-        o.ay_rate.abs() < s.step_steady_ay_rate_mps3
+        o.ay_rate.abs() < s.gain_test.steady_ay_rate_mps3
             && self.ay.ready()
             && a1.abs() < ay_tol
             && a2.abs() < ay_tol
             && b1.abs() < beta_tol
             && b2.abs() < beta_tol
-            && o.yaw_err_kin < s.clean_peak_yaw_err_radps
+            && o.yaw_err_kin < s.search.clean_peak_yaw_err_radps
     }
 }

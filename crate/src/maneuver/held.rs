@@ -135,7 +135,7 @@ impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
                 stop: (!kept).then_some(StopReason::SpeedLost),
             })
         };
-        if o.active && o.speed_err.abs() > s.speed_loss_mps {
+        if o.active && o.speed_err.abs() > s.stop.speed_loss_mps {
             return end(self.start.is_some(), false);
         }
         let Some(start) = self.start else {

@@ -188,7 +188,7 @@ impl<'a> Hold<'a> {
         from_steady: bool,
     ) -> Self {
         let s = cx.s;
-        let h = &s.hold;
+        let h = &s.search;
         let n_move = s.steps(move_s);
         let block = s.steps(h.block_s).max(1);
         Self {
@@ -217,7 +217,7 @@ impl<'a> Hold<'a> {
     /// The bottleneck a_y cosβ of a leaving hold: the slowest block neither the first nor
     /// the last, slow on the scale of the steady tolerance.
     fn bottleneck(&self, verdict: Verdict) -> Option<f64> {
-        let tol = self.cx.s.hold.ay_tol_mps2;
+        let tol = self.cx.s.search.ay_tol_mps2;
         self.slowest
             .filter(|&(d, _, b)| {
                 verdict == Verdict::Leaving && b > 3 && b + 1 < self.t_ay.blocks() && d < 5.0 * tol
@@ -254,7 +254,7 @@ impl<'a> Hold<'a> {
             held_s: (plant.steps - i0) as f64 * cx.s.dt_s,
             steps: plant.model_steps - m0,
             extrapolated: end.endpoint.is_some(),
-            decay_s: end.decay_ratio.map(|r| -cx.s.hold.block_s / libm::log(r)),
+            decay_s: end.decay_ratio.map(|r| -cx.s.search.block_s / libm::log(r)),
         };
         Ok((test, q))
     }
@@ -310,7 +310,7 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
 
     fn sample(&mut self, o: &Observation, _plant: &mut Plant<M>) -> Control<Self::Output> {
         let s = self.cx.s;
-        let h = &s.hold;
+        let h = &s.search;
         let done = |verdict| {
             Control::Done(Ok(HoldEnd {
                 verdict,
@@ -324,11 +324,11 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
         self.a_peak = self.a_peak.max(o.ay_vf);
         // A saved ramp state lags the steady state, so a_y may rise a good deal on its way
         // there; a fall from the hold's own peak, or a doubling, is a jump or a spin.
-        let far = o.yaw_err_kin > s.yaw_err_max
+        let far = o.yaw_err_kin > s.stop.yaw_err_max_radps
             || (beta - b0).abs() > h.leave_beta_rad
             || self.a_peak - o.ay_vf > h.leave_ay_share * self.a_peak.abs().max(1.0)
             || o.ay_vf - a0 > a0.abs().max(1.0)
-            || (o.active && o.speed_err.abs() > s.speed_loss_mps);
+            || (o.active && o.speed_err.abs() > s.stop.speed_loss_mps);
         if far {
             return done(Verdict::Leaving);
         }
@@ -349,7 +349,7 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 // The yaw rate must stop moving as a_y does: ψ̇ = a_y / v at steady state.
                 let yaw_tol = h.ay_tol_mps2 / o.v.max(1.0);
                 let clean = self.t_ay.spread() < 2.0 * h.ay_tol_mps2
-                    && o.yaw_err_kin < s.clean_peak_yaw_err_radps
+                    && o.yaw_err_kin < s.search.clean_peak_yaw_err_radps
                     && Self::decays(&self.t_ay, h.ay_tol_mps2);
                 let (ay_at_rest, beta_at_rest) = (
                     self.t_ay.steady(h.ay_tol_mps2),

@@ -43,7 +43,9 @@ pub use held::{held_steering, Held, HeldSpec};
 pub use hold::{HoldTest, Verdict};
 pub use pid::SpeedPid;
 pub use settings::{
-    DriveSettings, HoldSettings, ManeuverSettings, Procedure, Scoring, SettleSignal,
+    grouped_key, migrate_keys, DriveSettings, ExtForceSettings, Field, GainTestSettings, Group,
+    IntegrationSettings, ManeuverSettings, Procedure, RampSettings, Scoring, SearchSettings,
+    SettleSettings, SettleSignal, SpeedSettings, StopSettings,
 };
 pub use words::stop_sentence;
 

@@ -81,15 +81,15 @@ impl Counts {
     pub fn new(s: &ManeuverSettings, n_mean: u64) -> Self {
         let window_s = n_mean as f64 * s.dt_s;
         Self {
-            rise: s.steps(s.step_rise_s).max(1),
-            read: s.steps(s.step_read_s),
-            ret: s.steps(s.step_return_s),
-            no_increase: s.steps(s.no_increase_s),
-            hold_max: s.steps(s.step_hold_max_s),
+            rise: s.steps(s.gain_test.rise_s).max(1),
+            read: s.steps(s.gain_test.read_s),
+            ret: s.steps(s.gain_test.return_s),
+            no_increase: s.steps(s.stop.no_increase_s),
+            hold_max: s.steps(s.gain_test.hold_max_s),
             window_s,
             snap_every: s.steps(SNAPSHOT_EVERY_S).max(1),
             wheel_hold: s.steps(WHEEL_HOLD_S).max(1),
-            settle_max: s.steps(s.settle_max_s),
+            settle_max: s.steps(s.settle.max_s),
             check: s.steps(CHECK_S).max(4),
         }
     }
@@ -217,7 +217,7 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
             wheels: WheelWatch::default(),
             torque_mean: 0.0,
             retried: false,
-            step: s.step_delta_rad,
+            step: s.gain_test.delta_rad,
             step_retries: 0,
             gain_start: None,
             n_mean,
@@ -249,7 +249,7 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
                 Stage::Return { start } => {
                     if o.settled
                         && o.i - start > n.ret.saturating_sub(n.read)
-                        && o.ay_vf < s.step_return_ay_mps2
+                        && o.ay_vf < s.gain_test.return_ay_mps2
                     {
                         self.stage = Stage::WaitRamp {
                             delta: 0.0,
@@ -263,8 +263,8 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
                 Stage::WaitRamp { delta, since } => {
                     // A car that takes longer than a settle to calm down at the step starts
                     // the ramp anyway: the ramp only needs κ, and the search checks the limit.
-                    let waited = s.settle_max_s > 0.0 && o.i >= since + n.settle_max;
-                    if (o.settled && o.yaw_err_rate < s.ramp_start_yaw_err_rate) || waited {
+                    let waited = s.settle.max_s > 0.0 && o.i >= since + n.settle_max;
+                    if (o.settled && o.yaw_err_rate < s.ramp.start_yaw_err_rate_radps2) || waited {
                         let rate = self.delta_rate.unwrap_or(0.0);
                         self.stage = Stage::Ramp(Ramp::new(delta, rate, o.i, &n));
                         None
@@ -297,7 +297,7 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
             self.stage = Stage::Gain(GainTest::new(Signals::of(o), self.n_mean, self.step));
             return None;
         }
-        if self.s.settle_max_s > 0.0 && o.i >= since.max(plant.c.full_ext) + self.n.settle_max {
+        if self.s.settle.max_s > 0.0 && o.i >= since.max(plant.c.full_ext) + self.n.settle_max {
             plant.freeze_torque(Some(self.torque_mean));
             self.stage = Stage::Check(Check {
                 start: o.i,
@@ -400,7 +400,7 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
                 let step = g.step();
                 self.kappa = Some(k);
                 // The reference ramps at whatever rate its κ gives, even a negative one.
-                let usable = match s.scoring {
+                let usable = match s.ramp.scoring {
                     Scoring::LastStable => k > 0.0,
                     Scoring::Reference => k != 0.0,
                 };
@@ -411,8 +411,8 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
                         None,
                     ));
                 }
-                self.delta_rate = Some(s.target_ay_rate_mps3 / k);
-                self.stage = if s.ramp_from_step {
+                self.delta_rate = Some(s.ramp.target_ay_rate_mps3 / k);
+                self.stage = if s.ramp.from_step {
                     Stage::WaitRamp {
                         delta: step,
                         since: o.i,
@@ -444,11 +444,11 @@ impl<M: VehicleModel> Driver<M> for Sequence<'_, M> {
     fn sample(&mut self, o: &Observation, plant: &mut Plant<M>) -> Control<End<M>> {
         let s = self.s;
         if let Stage::Ramp(r) = &mut self.stage {
-            if s.stability_search && r.due(plant.steps) {
+            if s.search.enabled && r.due(plant.steps) {
                 r.keep(plant.save(), plant.steps, self.sent.0, self.sent.1);
             }
         }
-        if o.active && o.speed_err.abs() > s.speed_loss_mps {
+        if o.active && o.speed_err.abs() > s.stop.speed_loss_mps {
             return match &self.stage {
                 Stage::Ramp(r) => {
                     let e = r.end(StopReason::SpeedLost, s);
@@ -470,7 +470,7 @@ impl<M: VehicleModel> Driver<M> for Sequence<'_, M> {
                 Err(e) => return self.end_ramp(e),
             },
             _ => {
-                if s.wheel_limits {
+                if s.stop.wheel_limits {
                     if let Some((reason, since, wheels)) = self.wheels.watch(o, self.n.wheel_hold) {
                         let detail = StopDetail::at(since, s.dt_s, Some(wheels));
                         return Self::plain(Status::Infeasible, reason, Some(detail));

@@ -80,7 +80,7 @@ pub(super) struct Observation {
     pub settled: bool,
     /// Calm enough for the gain test to go on.
     pub calm: bool,
-    /// Torque and steering are sent (after `wait_pid_s`).
+    /// Torque and steering are sent (after `speed.wait_s`).
     pub active: bool,
     /// Longitudinal slip ω r / v_x − 1 of each wheel (FL, FR, RL, RR); NaN for a model that
     /// reports no wheel speeds.
@@ -164,8 +164,8 @@ impl<M: VehicleModel> Plant<M> {
         });
         model.set_friction_scale(target.mu);
         let mass = model.mass_kg();
-        let n_mean = s.steps(s.mean_window_s).max(1);
-        let wait_ext = s.steps(s.wait_ext_force_s);
+        let n_mean = s.steps(s.settle.mean_window_s).max(1);
+        let wait_ext = s.steps(s.ext_force.wait_s);
         let n_ext_ramp = s.ext_force_ramp_steps(target.ax_mps2, target.gz_mps2);
         let c = Consts {
             dt,
@@ -175,27 +175,27 @@ impl<M: VehicleModel> Plant<M> {
             fx_ext_full: -mass * target.ax_mps2,
             fz_ext_full: -mass * (target.gz_mps2 - G_MPS2),
             n_mean,
-            wait_pid: s.steps(s.wait_pid_s),
+            wait_pid: s.steps(s.speed.wait_s),
             wait_ext,
             inv_ext_ramp: 1.0 / n_ext_ramp.max(1) as f64,
             inv_window_dt: 1.0 / (n_mean as f64 * dt),
             full_ext: wait_ext + n_ext_ramp,
-            max_steps: s.steps(s.t_max_s),
-            substep_margin: s.substep_margin,
-            step_tol: s.step_tol,
+            max_steps: s.steps(s.stop.t_max_s),
+            substep_margin: s.integration.substep_margin,
+            step_tol: s.integration.step_tol,
         };
         let n = n_mean as usize;
         Self {
             model,
             c,
             pid: SpeedPid::new(
-                s.pid_kp,
-                s.pid_ki,
-                s.pid_kd,
-                s.torque_min_nm,
-                s.torque_max_nm,
+                s.speed.kp_nm_per_mps,
+                s.speed.ki_nm_per_m,
+                s.speed.kd_nm_per_mps2,
+                s.speed.torque_min_nm,
+                s.speed.torque_max_nm,
             )
-            .with_anti_windup(s.pid_anti_windup),
+            .with_anti_windup(s.speed.anti_windup),
             mean_ax: MovingMean::new(n),
             mean_yaw_err: MovingMean::new(n),
             window_v: Delay::new(n),
@@ -281,7 +281,7 @@ impl<M: VehicleModel> Plant<M> {
         if !finite {
             return Err(StopReason::NonFinite);
         }
-        let limit = s.diverged_accel_mps2;
+        let limit = s.stop.diverged_accel_mps2;
         if limit > 0.0 && (out.a_x_mps2.abs() > limit || out.a_y_mps2.abs() > limit) {
             return Err(StopReason::Diverged);
         }
@@ -303,7 +303,7 @@ impl<M: VehicleModel> Plant<M> {
             let old_err = self.mean_yaw_err.push(p.yaw_err);
             let old_v = self.window_v.push(p.v);
             let old_ay = self.window_ay.push(p.ay_vf);
-            if s.settle_signal == SettleSignal::ModelAx {
+            if s.settle.signal == SettleSignal::ModelAx {
                 self.mean_ax.push(p.ax);
             }
             if i > c.n_mean {
@@ -314,7 +314,7 @@ impl<M: VehicleModel> Plant<M> {
                 yaw_err_rate = (p.yaw_err - old_err).abs() * c.inv_window_dt;
                 ax_mean_valid = true;
                 ay_rate = (p.ay_vf - old_ay) * c.inv_window_dt;
-                ax_mean = match s.settle_signal {
+                ax_mean = match s.settle.signal {
                     SettleSignal::Speed => (p.v - old_v) * c.inv_window_dt,
                     SettleSignal::ModelAx => self.mean_ax.mean(),
                 };
@@ -356,8 +356,8 @@ impl<M: VehicleModel> Plant<M> {
             yaw_err_rate,
             ay_rate,
             speed_err,
-            settled: within(s.settle_v_tol_mps, s.settle_ax_tol_mps2),
-            calm: within(s.step_test_v_tol_mps, s.step_test_ax_tol_mps2),
+            settled: within(s.settle.v_tol_mps, s.settle.ax_tol_mps2),
+            calm: within(s.gain_test.v_tol_mps, s.gain_test.ax_tol_mps2),
             active: c.wait_pid == 0 || i > c.wait_pid,
             slip,
             torque: self.torque,
@@ -383,7 +383,7 @@ impl<M: VehicleModel> Plant<M> {
         let torque = if let Some(t) = self.frozen_torque {
             t
         } else if o.active {
-            let bias = if s.pid_feedforward {
+            let bias = if s.speed.feedforward {
                 let base = *self
                     .ff_base
                     .get_or_insert(-c.mass * o.out.a_x_mps2 + o.fx_ext);
@@ -397,7 +397,7 @@ impl<M: VehicleModel> Plant<M> {
         };
         self.torque = torque;
         let steer = if o.active { delta } else { 0.0 };
-        let wheel_torque_nm = if s.brake_torque_per_wheel && torque < 0.0 {
+        let wheel_torque_nm = if s.speed.brake_torque_per_wheel && torque < 0.0 {
             // The reference's split: each front wheel gets the front share of the whole
             // torque, each rear wheel the rear share (qss-procedure §2).
             let f = drive.brake_front_share * torque;

@@ -29,7 +29,7 @@ pub(super) struct Ramp<M> {
     rate: f64,
     running_max: Option<LimitSample>,
     last_stable: Option<LimitSample>,
-    /// Reference scoring: the last stable sample at the first sample with e > `yaw_err_max`.
+    /// Reference scoring: the last stable sample at the first sample with e > `stop.yaw_err_max_radps`.
     flagged: Option<Option<LimitSample>>,
     no_increase: u64,
     /// States saved for the stability search.
@@ -100,12 +100,14 @@ impl<M: VehicleModel> Ramp<M> {
         if self.running_max.is_none_or(|m| here.ay_vf > m.ay_vf) {
             self.running_max = Some(here);
         }
-        if o.yaw_err_rate < s.yaw_err_rate_stable {
+        if o.yaw_err_rate < s.ramp.yaw_err_rate_stable_radps2 {
             self.last_stable = Some(here);
         }
-        match s.scoring {
+        match s.ramp.scoring {
             Scoring::LastStable => {
-                if o.yaw_err > s.yaw_err_max || o.yaw_err_rate > s.yaw_err_rate_detect {
+                if o.yaw_err > s.stop.yaw_err_max_radps
+                    || o.yaw_err_rate > s.stop.yaw_err_rate_detect_radps2
+                {
                     return Err(RampEnd {
                         reason: StopReason::Instability,
                         limit: self.last_stable,
@@ -114,10 +116,10 @@ impl<M: VehicleModel> Ramp<M> {
                 }
             }
             Scoring::Reference => {
-                if o.yaw_err > s.yaw_err_max && self.flagged.is_none() {
+                if o.yaw_err > s.stop.yaw_err_max_radps && self.flagged.is_none() {
                     self.flagged = Some(self.last_stable);
                 }
-                if o.yaw_err_rate > s.yaw_err_rate_detect {
+                if o.yaw_err_rate > s.stop.yaw_err_rate_detect_radps2 {
                     return Err(self.end(StopReason::Instability, s));
                 }
             }
@@ -129,7 +131,7 @@ impl<M: VehicleModel> Ramp<M> {
         if self.no_increase > n.no_increase {
             return Err(self.end(StopReason::PeakFound, s));
         }
-        if self.delta > s.delta_max_rad {
+        if self.delta > s.stop.delta_max_rad {
             return Err(self.end(StopReason::SteeringLimit, s));
         }
         self.delta += self.rate * s.dt_s;
@@ -139,7 +141,7 @@ impl<M: VehicleModel> Ramp<M> {
     /// The ramp ends for a reason other than its instability rule (a peak, the steering or
     /// speed limit): gggv takes the running maximum, the reference its flag.
     pub fn end(&self, reason: StopReason, s: &ManeuverSettings) -> RampEnd {
-        match (s.scoring, self.flagged) {
+        match (s.ramp.scoring, self.flagged) {
             (Scoring::Reference, Some(limit)) => RampEnd {
                 reason,
                 limit,

@@ -102,8 +102,8 @@ fn after_ramp<M: VehicleModel>(
     let clean = !e.unstable
         && matches!(e.reason, StopReason::PeakFound | StopReason::SteeringLimit)
         && e.limit
-            .is_some_and(|l| l.yaw_err_kin < s.clean_peak_yaw_err_radps);
-    let method = match s.scoring {
+            .is_some_and(|l| l.yaw_err_kin < s.search.clean_peak_yaw_err_radps);
+    let method = match s.ramp.scoring {
         Scoring::Reference => LimitMethod::RampReference,
         Scoring::LastStable if e.unstable => LimitMethod::RampLastStable,
         Scoring::LastStable => LimitMethod::RampPeak,
@@ -117,7 +117,7 @@ fn after_ramp<M: VehicleModel>(
         fold: None,
         holds: Vec::new(),
     };
-    if !s.stability_search || clean || ramp.snaps.is_empty() {
+    if !s.search.enabled || clean || ramp.snaps.is_empty() {
         let status = if e.limit.is_some() {
             status
         } else {
@@ -148,7 +148,7 @@ fn after_ramp<M: VehicleModel>(
     let mut detail = ramp_detail(e.limit.as_ref());
     detail.method = LimitMethod::StabilitySearch;
     detail.bracket_rad = Some([found.bracket.0, found.bracket.1]);
-    let fold = accepted_fold(&found, s.hold.fold_max_share);
+    let fold = accepted_fold(&found, s.search.fold_max_share);
     detail.holds = found.holds;
     let (status, reason, limit) = match (found.cancelled, found.best) {
         (true, _) => (Status::Failed, StopReason::Cancelled, None),

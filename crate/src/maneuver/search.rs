@@ -160,7 +160,7 @@ impl<M: VehicleModel> Search<M> {
         consts: Consts,
         cx: &Ctx<'_>,
     ) -> (Cow<'a, Plant<M>>, f64, f64, bool) {
-        let move_s = cx.s.hold.move_s;
+        let move_s = cx.s.search.move_s;
         let from_hold = self
             .starts
             .iter()
@@ -213,7 +213,7 @@ impl<M: VehicleModel> Search<M> {
 
     /// The next δ to hold after one at `delta`, or `None` when the search is done.
     fn next(&mut self, delta: f64, cx: &Ctx<'_>) -> Option<f64> {
-        let h = &cx.s.hold;
+        let h = &cx.s.search;
         let (hi, d0, ghost) = (self.hi, self.d0, self.ghost);
         let steady = &self.branch.steady;
         let lo = steady.last().map(|p| p.0);
@@ -294,7 +294,7 @@ impl<M: VehicleModel> Search<M> {
         if !self.hi_held {
             return None;
         }
-        let tol = cx.s.hold.fit_rel_tol;
+        let tol = cx.s.search.fit_rel_tol;
         let top = self.left.min(self.delta_end.max(self.hi));
         fold_fit(&self.branch.steady_beta, top).and_then(|f| match self.ghost {
             Some(g) if f.ay_vf > g * (1.0 + tol) => None,
@@ -347,7 +347,7 @@ pub(super) fn search<M: VehicleModel>(
     while let Some(delta) = next.take() {
         // Enough holds, or none of the first few was steady: the car holds no turn here.
         let none_steady = search.branch.tests.is_empty() && found.holds.len() >= NONE_STEADY_HOLDS;
-        if found.holds.len() >= cx.s.hold.max_holds || none_steady {
+        if found.holds.len() >= cx.s.search.max_holds || none_steady {
             break;
         }
         let (plant, d_start, move_s, from_steady) = search.start(delta, snaps, consts, cx);

@@ -148,8 +148,8 @@ pub trait VehicleModel: Clone {
     fn step(&mut self, dt_s: f64);
     /// [`VehicleModel::step`] (the same bits), returning an estimate of the step's local
     /// error, scaled so that 1 is the model's own accuracy target: the driver calls it now and
-    /// then and halves its substeps for the rest of the run while it passes `maneuver.step_tol`.
-    /// It catches what the stable step does not foresee (a spurious fixed point of a step too
+    /// then and halves its substeps for the rest of the run while it passes
+    /// `maneuver.integration.step_tol`. It catches what the stable step does not foresee (a spurious fixed point of a step too
     /// long for the model's state: the map stops while the model's derivative is not zero).
     /// The default, 0, is a model whose step needs no check.
     fn step_with_error(&mut self, dt_s: f64) -> f64 {
@@ -158,8 +158,8 @@ pub trait VehicleModel: Clone {
     }
     /// The longest step [s] at which the model's integration stays stable in its current
     /// state; the driver divides each control period into equal substeps of at most
-    /// `maneuver.substep_margin` times this. The default, ∞, never asks for substeps (a model
-    /// whose integration is stable at any step gggv allows).
+    /// `maneuver.integration.substep_margin` times this. The default, ∞, never asks for
+    /// substeps (a model whose integration is stable at any step gggv allows).
     fn stable_step_s(&mut self) -> f64 {
         f64::INFINITY
     }

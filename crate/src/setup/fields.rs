@@ -3,33 +3,25 @@
 //! API's `editorFields()`), kept beside the settings instead of in the page's code. OCD
 //! parameters, whose keys are upstream's, get theirs from the key ([`ocd_words`]).
 
+use std::sync::LazyLock;
+
 use serde::Serialize;
 
+use crate::maneuver::{DriveSettings, Field, ManeuverSettings};
+
 /// One setting of a [`Setup`](super::Setup) by its key in `gggv.json`'s `"setup"`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct FieldInfo {
-    /// The dotted key (`validation.mass_kg`, `grid.v`).
-    pub key: &'static str,
+    /// The dotted key (`validation.mass_kg`, `grid.v`, `maneuver.settle.max_s`).
+    pub key: String,
     /// What the editor calls it.
     pub label: &'static str,
     /// Its unit ("" for none, "–" for a plain ratio).
     pub unit: &'static str,
+    /// What it does, in a paragraph (the field's doc comment; "" where there is none yet).
+    pub help: String,
     /// For a choice: each allowed value with what the editor shows for it.
     pub options: &'static [(&'static str, &'static str)],
-}
-
-const fn field(
-    key: &'static str,
-    label: &'static str,
-    unit: &'static str,
-    options: &'static [(&'static str, &'static str)],
-) -> FieldInfo {
-    FieldInfo {
-        key,
-        label,
-        unit,
-        options,
-    }
 }
 
 /// The editor's groups: a setup table and its title, in display order.
@@ -40,45 +32,54 @@ pub const GROUPS: &[(&str, &str)] = &[
     ("maneuver", "Advanced: manoeuvre"),
 ];
 
-/// Every setting of a setup but the OCD parameters, in the editor's order.
-pub const FIELDS: &[FieldInfo] = &[
-    field("validation.mass_kg", "Mass m", "kg", &[]),
-    field("validation.lf_m", "CoG to front axle l_f", "m", &[]),
-    field("validation.lr_m", "CoG to rear axle l_r", "m", &[]),
-    field("validation.wheel_radius_m", "Rolling radius r", "m", &[]),
-    field(
+/// Key, label, unit and options of a setting whose struct has no table of its own yet.
+type Hand = (
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static [(&'static str, &'static str)],
+);
+
+/// The validation model's parameters and the grid (their structs live in `model` and
+/// `grid.rs`).
+const HAND: &[Hand] = &[
+    ("validation.mass_kg", "Mass m", "kg", &[]),
+    ("validation.lf_m", "CoG to front axle l_f", "m", &[]),
+    ("validation.lr_m", "CoG to rear axle l_r", "m", &[]),
+    ("validation.wheel_radius_m", "Rolling radius r", "m", &[]),
+    (
         "validation.a_max_mps2",
         "Force-circle radius a_max",
         "m/s²",
         &[],
     ),
-    field(
+    (
         "validation.drag_mps2",
         "Drag as deceleration d",
         "m/s²",
         &[],
     ),
-    field(
+    (
         "grid.gz",
         "Vertical acceleration g̃ (9.81 = flat)",
         "m/s²",
         &[],
     ),
-    field("grid.v", "Speed v", "m/s", &[]),
-    field("grid.ax", "Longitudinal acceleration a_x", "m/s²", &[]),
-    field(
+    ("grid.v", "Speed v", "m/s", &[]),
+    ("grid.ax", "Longitudinal acceleration a_x", "m/s²", &[]),
+    (
         "grid.insert_zero_ax",
         "Insert a_x = 0 when missing",
         "",
         &[],
     ),
-    field(
+    (
         "grid.mu",
         "Friction scale μ (several are overlaid)",
         "–",
         &[],
     ),
-    field(
+    (
         "grid.mu_axles",
         "μ applies to",
         "",
@@ -88,318 +89,49 @@ pub const FIELDS: &[FieldInfo] = &[
             ("rear", "the rear tires"),
         ],
     ),
-    field(
+    (
         "grid.ax_adaptive_tol_mps2",
         "Adaptive a_x refinement, tolerance",
         "m/s²",
         &[],
     ),
-    field(
-        "drive.rear_drive_share",
-        "Rear share of drive torque (cDiff)",
-        "0–1",
-        &[],
-    ),
-    field(
-        "drive.brake_front_share",
-        "Front share of brake torque (brake balance)",
-        "0–1",
-        &[],
-    ),
-    field(
-        "maneuver.procedure",
-        "Preset",
-        "",
-        &[
-            ("gggv", "gggv (accurate, fast)"),
-            ("reference", "reference (paper’s constants)"),
-        ],
-    ),
-    field("maneuver.dt_s", "Integration step t_s", "s", &[]),
-    field("maneuver.wait_pid_s", "PID starts after", "s", &[]),
-    field(
-        "maneuver.wait_ext_force_s",
-        "External force starts after",
-        "s",
-        &[],
-    ),
-    field(
-        "maneuver.ext_force_ramp_s",
-        "External force ramp, longest",
-        "s",
-        &[],
-    ),
-    field(
-        "maneuver.ext_force_ramp_rate_mps3",
-        "External force ramp rate (0 = fixed time)",
-        "m/s³",
-        &[],
-    ),
-    field("maneuver.pid_kp", "Speed PID k_p", "N·m per m/s", &[]),
-    field("maneuver.pid_ki", "Speed PID k_i", "N·m per m", &[]),
-    field("maneuver.pid_kd", "Speed PID k_d", "N·m per m/s²", &[]),
-    field(
-        "maneuver.torque_min_nm",
-        "Torque limit, braking",
-        "N·m",
-        &[],
-    ),
-    field("maneuver.torque_max_nm", "Torque limit, drive", "N·m", &[]),
-    field(
-        "maneuver.pid_feedforward",
-        "Feedforward of drag and external force",
-        "",
-        &[],
-    ),
-    field(
-        "maneuver.settle_v_tol_mps",
-        "Settled: |v − v_set| below",
-        "m/s",
-        &[],
-    ),
-    field(
-        "maneuver.settle_ax_tol_mps2",
-        "Settled: |mean a_x| below",
-        "m/s²",
-        &[],
-    ),
-    field(
-        "maneuver.settle_signal",
-        "Settle test measures a_x from",
-        "",
-        &[
-            ("speed", "the speed (Δv/Δt)"),
-            ("model-ax", "the model’s a_x output"),
-        ],
-    ),
-    field(
-        "maneuver.step_test_v_tol_mps",
-        "Gain test goes on while |v − v_set| below",
-        "m/s",
-        &[],
-    ),
-    field(
-        "maneuver.step_test_ax_tol_mps2",
-        "Gain test goes on while |mean a_x| below",
-        "m/s²",
-        &[],
-    ),
-    field("maneuver.mean_window_s", "Moving-mean window", "s", &[]),
-    field(
-        "maneuver.step_delta_rad",
-        "Gain-test steering step Δδ",
-        "rad",
-        &[],
-    ),
-    field("maneuver.step_rise_s", "Gain-test rise time", "s", &[]),
-    field("maneuver.step_read_s", "κ read after", "s", &[]),
-    field(
-        "maneuver.step_steady_ay_rate_mps3",
-        "κ read once a_y changes slower than",
-        "m/s³",
-        &[],
-    ),
-    field(
-        "maneuver.step_hold_max_s",
-        "Longest wait for a steady a_y",
-        "s",
-        &[],
-    ),
-    field(
-        "maneuver.ramp_from_step",
-        "Ramp continues from the step angle",
-        "",
-        &[],
-    ),
-    field(
-        "maneuver.step_return_s",
-        "Reference: step test lasts at least",
-        "s",
-        &[],
-    ),
-    field(
-        "maneuver.step_return_ay_mps2",
-        "Reference: straight again below",
-        "m/s²",
-        &[],
-    ),
-    field(
-        "maneuver.target_ay_rate_mps3",
-        "Target a_y ramp rate",
-        "m/s³",
-        &[],
-    ),
-    field(
-        "maneuver.ramp_start_yaw_err_rate",
-        "Ramp starts when ė below",
-        "rad/s²",
-        &[],
-    ),
-    field(
-        "maneuver.yaw_err_rate_detect",
-        "Instability: ė above",
-        "rad/s²",
-        &[],
-    ),
-    field("maneuver.yaw_err_max", "Instability: e above", "rad/s", &[]),
-    field(
-        "maneuver.yaw_err_rate_stable",
-        "Stable sample: ė below",
-        "rad/s²",
-        &[],
-    ),
-    field(
-        "maneuver.no_increase_s",
-        "Understeer peak: no rise for",
-        "s",
-        &[],
-    ),
-    field("maneuver.delta_max_rad", "Steering limit", "rad", &[]),
-    field(
-        "maneuver.speed_loss_mps",
-        "Speed lost: |v − v_set| above",
-        "m/s",
-        &[],
-    ),
-    field("maneuver.t_max_s", "Time limit per run", "s", &[]),
-    field(
-        "maneuver.diverged_accel_mps2",
-        "Diverged: |a_x| or |a_y| above",
-        "m/s²",
-        &[],
-    ),
-    field(
-        "maneuver.step_steady_beta_rate_radps",
-        "κ read once β changes slower than",
-        "rad/s",
-        &[],
-    ),
-    field(
-        "maneuver.pid_anti_windup",
-        "Speed PID stops integrating while clamped (anti-windup)",
-        "",
-        &[],
-    ),
-    field(
-        "maneuver.brake_torque_per_wheel",
-        "Reference: brake share applied per wheel (doubles the torque)",
-        "",
-        &[],
-    ),
-    field(
-        "maneuver.scoring",
-        "Ramp scored by",
-        "",
-        &[
-            ("last-stable", "the last stable sample (gggv)"),
-            ("reference", "the running maximum (reference)"),
-        ],
-    ),
-    field(
-        "maneuver.clean_peak_yaw_err_radps",
-        "Clean understeer peak: e below",
-        "rad/s",
-        &[],
-    ),
-    field(
-        "maneuver.stability_search",
-        "Stability search with held steering",
-        "",
-        &[],
-    ),
-    field(
-        "maneuver.hold.move_s",
-        "Hold: steering moves to δ in",
-        "s",
-        &[],
-    ),
-    field("maneuver.hold.block_s", "Hold: block length", "s", &[]),
-    field(
-        "maneuver.hold.ay_tol_mps2",
-        "Hold steady: a_y change below",
-        "m/s²",
-        &[],
-    ),
-    field(
-        "maneuver.hold.beta_tol_rad",
-        "Hold steady: β change below",
-        "rad",
-        &[],
-    ),
-    field(
-        "maneuver.hold.leave_beta_rad",
-        "Hold leaving: β moved by",
-        "rad",
-        &[],
-    ),
-    field(
-        "maneuver.hold.leave_ay_share",
-        "Hold leaving: a_y fell by the share",
-        "–",
-        &[],
-    ),
-    field("maneuver.hold.max_s", "Hold: longest", "s", &[]),
-    field(
-        "maneuver.hold.ay_rel_tol",
-        "Search stops: best a_y within the share of the fold",
-        "–",
-        &[],
-    ),
-    field(
-        "maneuver.hold.delta_rel_tol",
-        "Search stops: δ bracket narrower than the share",
-        "–",
-        &[],
-    ),
-    field(
-        "maneuver.hold.max_holds",
-        "Search: most holds per run",
-        "",
-        &[],
-    ),
-    field(
-        "maneuver.hold.fold_max_share",
-        "Fold taken when at most the share above the best hold",
-        "–",
-        &[],
-    ),
-    field(
-        "maneuver.hold.fit_rel_tol",
-        "Search stops: fold fits agree within the share",
-        "–",
-        &[],
-    ),
-    field(
-        "maneuver.hold.verified_share",
-        "Fold taken only with a steady hold within the share below it",
-        "–",
-        &[],
-    ),
-    field(
-        "maneuver.substep_margin",
-        "Substeps: share of the model's stable step",
-        "–",
-        &[],
-    ),
-    field(
-        "maneuver.settle_max_s",
-        "Not settled after (then checked with the torque fixed)",
-        "s",
-        &[],
-    ),
-    field(
-        "maneuver.step_tol",
-        "Step check: more substeps above the error",
-        "–",
-        &[],
-    ),
-    field(
-        "maneuver.wheel_limits",
-        "Stop when a wheel locks or spins",
-        "",
-        &[],
-    ),
 ];
+
+/// Every setting of a setup but the OCD parameters, in the editor's order: the validation
+/// model and the grid from [`HAND`], the drive split and the manoeuvre from their groups'
+/// tables ([`DriveSettings::FIELDS`], [`ManeuverSettings::GROUPS`]).
+pub static FIELDS: LazyLock<Vec<FieldInfo>> = LazyLock::new(|| {
+    let mut out: Vec<FieldInfo> = HAND
+        .iter()
+        .map(|&(key, label, unit, options)| FieldInfo {
+            key: key.to_string(),
+            label,
+            unit,
+            help: String::new(),
+            options,
+        })
+        .collect();
+    let from = |prefix: String, f: &Field| FieldInfo {
+        key: format!("{prefix}{}", f.name),
+        label: f.label,
+        unit: f.unit,
+        help: f.help_text(),
+        options: f.options,
+    };
+    out.extend(
+        DriveSettings::FIELDS
+            .iter()
+            .map(|f| from("drive.".into(), f)),
+    );
+    for g in ManeuverSettings::GROUPS {
+        let prefix = match g.key {
+            "" => "maneuver.".to_string(),
+            k => format!("maneuver.{k}."),
+        };
+        out.extend(g.fields.iter().map(|f| from(prefix.clone(), f)));
+    }
+    out
+});
 
 /// The [`FieldInfo`] of a setup key.
 pub fn field_info(key: &str) -> Option<&'static FieldInfo> {
@@ -526,11 +258,11 @@ mod tests {
         all.dedup();
         let missing: Vec<&String> = all
             .iter()
-            .filter(|k| FIELDS.iter().filter(|f| f.key == k.as_str()).count() != 1)
+            .filter(|k| FIELDS.iter().filter(|f| f.key == **k).count() != 1)
             .collect();
         assert!(missing.is_empty(), "no single label: {missing:?}");
-        for f in FIELDS {
-            assert!(all.iter().any(|k| k == f.key), "{} is not a setting", f.key);
+        for f in FIELDS.iter() {
+            assert!(all.contains(&f.key), "{} is not a setting", f.key);
             assert!(!f.label.is_empty(), "{}", f.key);
         }
         for (g, _) in GROUPS {
@@ -572,18 +304,18 @@ mod tests {
             );
         }
         assert_eq!(values("maneuver.procedure").len(), 2);
-        for v in values("maneuver.scoring") {
+        for v in values("maneuver.ramp.scoring") {
             let s = base_setup()
-                .with_overrides(&[format!("maneuver.scoring={v}")])
+                .with_overrides(&[format!("maneuver.ramp.scoring={v}")])
                 .unwrap();
-            assert_eq!(serde_json::to_value(s.maneuver.scoring).unwrap(), v);
+            assert_eq!(serde_json::to_value(s.maneuver.ramp.scoring).unwrap(), v);
         }
         let base = Setup::default();
-        for v in values("maneuver.settle_signal") {
+        for v in values("maneuver.settle.signal") {
             let s = base
-                .with_overrides(&[format!("maneuver.settle_signal={v}")])
+                .with_overrides(&[format!("maneuver.settle.signal={v}")])
                 .unwrap();
-            assert_eq!(serde_json::to_value(s.maneuver.settle_signal).unwrap(), v);
+            assert_eq!(serde_json::to_value(s.maneuver.settle.signal).unwrap(), v);
         }
         for v in values("maneuver.procedure") {
             assert!(v.parse::<Procedure>().is_ok(), "{v}");

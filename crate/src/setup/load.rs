@@ -2,7 +2,7 @@
 
 use super::{Range, Setup};
 use crate::error::{Error, Result};
-use crate::maneuver::Procedure;
+use crate::maneuver::{grouped_key, migrate_keys, Procedure};
 use crate::registry;
 
 impl Setup {
@@ -27,6 +27,11 @@ impl Setup {
         };
         if let Some(inner) = value.get("setup") {
             value = inner.clone();
+        }
+        // Flat manoeuvre keys of before the groups (`maneuver.settle_max_s`) move to their
+        // groups before the file is merged over the (grouped) defaults.
+        if let Some(serde_json::Value::Object(m)) = value.get_mut("maneuver") {
+            migrate_keys(m).map_err(|e| config_err(format!("maneuver: {e}")))?;
         }
         let object = value
             .as_object()
@@ -61,6 +66,7 @@ impl Setup {
     }
 
     /// Overrides settings by dotted key (`validation.mass_kg=900`,
+    /// `maneuver.ramp.target_ay_rate_mps3=0.5`, or a flat manoeuvre key of before the groups,
     /// `maneuver.target_ay_rate_mps3=0.5`); the value is parsed as the key's type.
     pub fn with_overrides<S: AsRef<str>>(&self, sets: &[S]) -> Result<Setup> {
         let mut value = serde_json::to_value(self).expect("a setup serialises");
@@ -84,14 +90,33 @@ impl Setup {
                 }
                 continue;
             }
+            let grouped = grouped_key(key);
+            let path = grouped.as_deref().unwrap_or(key);
             let mut slot = &mut value;
-            for part in key.split('.') {
-                slot = slot.get_mut(part).ok_or_else(|| {
-                    bad(format!(
-                        "there is no setting '{key}' (setup keys as in gggv.json's \"setup\"; \
-                         OCD parameters by their upstream keys for an OCD model)"
-                    ))
-                })?;
+            let mut table = String::new();
+            for part in path.split('.') {
+                let here: Vec<String> = match &*slot {
+                    serde_json::Value::Object(m) => m.keys().cloned().collect(),
+                    _ => Vec::new(),
+                };
+                slot = match slot.get_mut(part) {
+                    Some(next) => next,
+                    _ => {
+                        let within = if table.is_empty() {
+                            "the setup".to_string()
+                        } else {
+                            table.trim_end_matches('.').to_string()
+                        };
+                        return Err(bad(format!(
+                            "there is no setting '{key}' ({within} holds: {}; setup keys as in \
+                             gggv.json's \"setup\"; OCD parameters by their upstream keys for \
+                             an OCD model)",
+                            here.join(", ")
+                        )));
+                    }
+                };
+                table.push_str(part);
+                table.push('.');
             }
             let raw = raw.trim();
             *slot = match slot {
@@ -315,6 +340,40 @@ mod tests {
                 .to_string();
             assert!(e.contains(field), "{bad}: {e}");
         }
+    }
+
+    /// `--set` takes the grouped keys and the flat ones of before the groups; an unknown key
+    /// lists what its table holds.
+    #[test]
+    fn overrides_take_grouped_and_flat_manoeuvre_keys() {
+        let s = Setup::default()
+            .with_overrides(&[
+                "maneuver.stop.yaw_err_max_radps=0.2",
+                "maneuver.settle_max_s=12",
+                "maneuver.hold.max_holds=9",
+            ])
+            .unwrap();
+        assert_eq!(s.maneuver.stop.yaw_err_max_radps, 0.2);
+        assert_eq!(s.maneuver.settle.max_s, 12.0);
+        assert_eq!(s.maneuver.search.max_holds, 9);
+        let e = Setup::default()
+            .with_overrides(&["maneuver.settle.nope=1"])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(
+                "maneuver.settle holds: ax_tol_mps2, max_s, mean_window_s, signal, v_tol_mps;"
+            ),
+            "{e}"
+        );
+        let e = Setup::default()
+            .with_overrides(&["maneuver.nope=1"])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("maneuver holds: dt_s, ext_force, gain_test, integration, procedure,"),
+            "{e}"
+        );
     }
 
     #[test]
