@@ -22,7 +22,7 @@ fn slice_setup(mut s: Setup, ax: Range, tol: f64) -> Setup {
 }
 
 fn run(setup: &Setup) -> SweepResult {
-    sweep::run(setup, &Hooks::default()).unwrap()
+    sweep::run_setup(setup, &Hooks::default()).unwrap()
 }
 
 /// The envelope of a slice as a polyline in the (a_y, a_x) plane: the feasible points in
@@ -181,7 +181,7 @@ fn adaptive_sweep_is_identical_for_any_thread_count_and_reproducible_from_its_js
             threads: Some(threads),
             ..Hooks::default()
         };
-        export::to_csv(&sweep::run(&setup, &hooks).unwrap())
+        export::to_csv(&sweep::run_setup(&setup, &hooks).unwrap())
     };
     let one = csv(1);
     assert_eq!(one, csv(2));

@@ -21,7 +21,7 @@ fn validation_mu_setup() -> Setup {
 #[test]
 fn validation_circle_scales_with_mu() {
     let setup = validation_mu_setup();
-    let result = sweep::run(&setup, &Hooks::default()).unwrap();
+    let result = sweep::run_setup(&setup, &Hooks::default()).unwrap();
     let g = &result.grid;
     assert_eq!(g.mu, vec![0.6, 0.8, 1.0]);
     assert_eq!(result.runs.len(), 3 * g.ax.len());
@@ -50,13 +50,13 @@ fn validation_circle_scales_with_mu() {
 #[test]
 fn csv_has_a_mu_column_only_for_a_mu_grid() {
     let setup = validation_mu_setup();
-    let csv = export::to_csv(&sweep::run(&setup, &Hooks::default()).unwrap());
+    let csv = export::to_csv(&sweep::run_setup(&setup, &Hooks::default()).unwrap());
     let mut lines = csv.lines();
     assert_eq!(lines.next(), Some(export::csv_header(true).as_str()));
     assert!(lines.next().unwrap().starts_with("9.81,0.6,40,-30,"));
     let mut plain = setup.clone();
     plain.grid.mu = Range::single(1.0);
-    let csv = export::to_csv(&sweep::run(&plain, &Hooks::default()).unwrap());
+    let csv = export::to_csv(&sweep::run_setup(&plain, &Hooks::default()).unwrap());
     assert_eq!(csv.lines().next(), Some(export::csv_header(false).as_str()));
 }
 
@@ -69,7 +69,7 @@ fn mu_sweep_is_identical_for_any_thread_count_and_round_trips() {
             threads: Some(threads),
             ..Hooks::default()
         };
-        sweep::run(&setup, &hooks).unwrap()
+        sweep::run_setup(&setup, &hooks).unwrap()
     };
     let one = run(1);
     assert_eq!(export::to_csv(&one), export::to_csv(&run(2)));
@@ -86,7 +86,7 @@ fn mu_sweep_is_identical_for_any_thread_count_and_round_trips() {
     let again = Setup::from_text(&json, "gggv.json", None, None).unwrap();
     assert_eq!(again, setup);
     assert_eq!(
-        export::to_csv(&sweep::run(&again, &Hooks::default()).unwrap()),
+        export::to_csv(&sweep::run_setup(&again, &Hooks::default()).unwrap()),
         export::to_csv(&one)
     );
 }
@@ -99,7 +99,7 @@ fn a_mu_sweep_exports_one_set_per_mu() {
     let mut setup = validation_mu_setup();
     setup.grid.v = Range::new(30.0, 60.0, 4); // MLTS needs 4 speeds
     setup.grid.gz = Range::new(9.81, 12.0, 2); // TUMRT 2 g̃ values
-    let result = sweep::run(&setup, &Hooks::default()).unwrap();
+    let result = sweep::run_setup(&setup, &Hooks::default()).unwrap();
     for f in export::Format::ALL {
         let e = f.build(&result).unwrap_err().to_string();
         assert!(e.contains("grid.mu") && e.contains("mu_<μ>/"), "{f}: {e}");
@@ -108,7 +108,7 @@ fn a_mu_sweep_exports_one_set_per_mu() {
     for mu in [0.6, 0.8, 1.0] {
         let mut alone = setup.clone();
         alone.grid.mu = Range::single(mu);
-        let single = sweep::run(&alone, &Hooks::default()).unwrap();
+        let single = sweep::run_setup(&alone, &Hooks::default()).unwrap();
         assert_eq!(result.at_mu(mu).unwrap(), single);
         let expected = export::export_files(&single, export::Format::ALL).unwrap();
         let prefix = format!("mu_{mu}/");
@@ -137,7 +137,7 @@ fn mf52_lateral_limit_rises_with_mu() {
     setup.grid.gz = Range::single(9.81);
     setup.grid.ax = Range::single(0.0);
     setup.grid.mu = Range::new(0.6, 1.0, 3);
-    let result = sweep::run(&setup, &Hooks::default()).unwrap();
+    let result = sweep::run_setup(&setup, &Hooks::default()).unwrap();
     let ay: Vec<f64> = result
         .runs
         .iter()
@@ -167,7 +167,7 @@ fn mu_on_one_axle_changes_the_balance() {
         setup.grid.ax = Range::single(0.0);
         setup.grid.mu = Range::single(0.8);
         setup.grid.mu_axles = axles;
-        let r = sweep::run(&setup, &Hooks::default()).unwrap().runs[0].clone();
+        let r = sweep::run_setup(&setup, &Hooks::default()).unwrap().runs[0].clone();
         (r.status, r.ay_corr_mps2.unwrap())
     };
     let (both_status, both) = limit(FrictionAxles::Both);
@@ -189,7 +189,7 @@ fn mu_on_one_axle_changes_the_balance() {
 fn validation_refuses_mu_on_one_axle() {
     let mut setup = validation_mu_setup();
     setup.grid.mu_axles = gggv::model::FrictionAxles::Rear;
-    let e = sweep::run(&setup, &Hooks::default())
+    let e = sweep::run_setup(&setup, &Hooks::default())
         .unwrap_err()
         .to_string();
     assert!(e.contains("grid.mu_axles") && e.contains("both"), "{e}");

@@ -64,7 +64,7 @@ fn mf52_sweep_is_deterministic_and_closed() {
             threads: Some(threads),
             ..Hooks::default()
         };
-        sweep::run(&setup, &hooks).unwrap()
+        sweep::run_setup(&setup, &hooks).unwrap()
     };
     let one = run(1);
     assert_eq!(one.runs.len(), 24);
@@ -119,7 +119,7 @@ fn a_diverging_model_is_reported_failed() {
     setup.grid.v = Range::single(40.0);
     setup.grid.gz = Range::single(9.81);
     setup.grid.ax = Range::new(-5.0, 5.0, 3);
-    let r = sweep::run(&setup, &Hooks::default()).unwrap();
+    let r = sweep::run_setup(&setup, &Hooks::default()).unwrap();
     assert!(
         r.runs
             .iter()

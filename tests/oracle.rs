@@ -534,7 +534,7 @@ fn qss(p: Params, ax: f64) -> RunResult {
         dt_s: DT_S,
         ..ManeuverSettings::default()
     };
-    let r = maneuver::run(
+    let r = maneuver::run_target(
         &mut model,
         &target,
         &settings,

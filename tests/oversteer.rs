@@ -95,7 +95,7 @@ fn the_limit_is_where_the_yaw_mode_starts_to_diverge() {
             v_mps: 30.0,
             ax_mps2: -3.0,
         };
-        let r = maneuver::run(
+        let r = maneuver::run_target(
             &mut model,
             &target,
             &ManeuverSettings::default(),
@@ -134,7 +134,7 @@ fn the_reference_scores_an_unflagged_ramp_by_its_running_maximum() {
         ax_mps2: 0.0,
     };
     let mut ts = maneuver::TimeSeries::default();
-    let r = maneuver::run(
+    let r = maneuver::run_target(
         &mut model,
         &target,
         &ManeuverSettings::reference(),

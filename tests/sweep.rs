@@ -21,7 +21,7 @@ fn csv_is_identical_for_any_thread_count() {
             threads: Some(threads),
             ..Hooks::default()
         };
-        export::to_csv(&sweep::run(&setup, &hooks).unwrap())
+        export::to_csv(&sweep::run_setup(&setup, &hooks).unwrap())
     };
     let one = csv(1);
     assert_eq!(one, csv(2));
@@ -31,7 +31,7 @@ fn csv_is_identical_for_any_thread_count() {
 #[test]
 fn runs_are_in_grid_order_gz_slowest_ax_fastest() {
     let setup = small_setup();
-    let r = sweep::run(&setup, &Hooks::default()).unwrap();
+    let r = sweep::run_setup(&setup, &Hooks::default()).unwrap();
     let g = &r.grid;
     assert_eq!(r.runs.len(), g.gz.len() * g.v.len() * g.ax.len());
     for (i, run) in r.runs.iter().enumerate() {
@@ -53,7 +53,7 @@ fn progress_counts_every_run_and_cancel_stops() {
         progress: Some(&progress),
         ..Hooks::default()
     };
-    let r = sweep::run(&setup, &hooks).unwrap();
+    let r = sweep::run_setup(&setup, &hooks).unwrap();
     assert_eq!(calls.load(Ordering::Relaxed), r.runs.len());
 
     let cancel = AtomicBool::new(false);
@@ -68,13 +68,16 @@ fn progress_counts_every_run_and_cancel_stops() {
         threads: Some(1),
         ..Hooks::default()
     };
-    assert_eq!(sweep::run(&setup, &hooks).unwrap_err(), Error::Cancelled);
+    assert_eq!(
+        sweep::run_setup(&setup, &hooks).unwrap_err(),
+        Error::Cancelled
+    );
 }
 
 #[test]
 fn csv_numbers_read_back_to_the_same_f64() {
     let setup = small_setup();
-    let r = sweep::run(&setup, &Hooks::default()).unwrap();
+    let r = sweep::run_setup(&setup, &Hooks::default()).unwrap();
     let csv = export::to_csv(&r);
     let mut lines = csv.lines();
     assert_eq!(lines.next(), Some(export::csv_header(false).as_str()));

@@ -7,7 +7,7 @@ use gggv::sweep::{self, Hooks};
 use gggv_tests::circle_errors;
 
 fn check_grid(setup: &Setup, expected_runs: usize, expected_feasible: usize) {
-    let result = sweep::run(setup, &Hooks::default()).unwrap();
+    let result = sweep::run_setup(setup, &Hooks::default()).unwrap();
     assert_eq!(result.runs.len(), expected_runs);
     let e = circle_errors(&result.runs, &setup.validation);
     eprintln!("{e:?}");
@@ -73,7 +73,7 @@ fn reference_procedure_is_also_accurate_away_from_the_edges() {
     setup.grid.v = Range::single(40.0);
     setup.grid.gz = Range::single(9.81);
     setup.grid.ax = Range::new(-20.0, 10.0, 4);
-    let result = sweep::run(&setup, &Hooks::default()).unwrap();
+    let result = sweep::run_setup(&setup, &Hooks::default()).unwrap();
     let e = circle_errors(&result.runs, &setup.validation);
     assert!(e.misclassified.is_empty());
     assert!(e.max_abs.0 < 1e-4, "{e:?}");

@@ -18,7 +18,7 @@
 //! setup.grid.v = Range::single(40.0);
 //! setup.grid.gz = Range::single(9.81);
 //! setup.grid.ax = Range::single(0.0);
-//! let result = gggv::sweep::run(&setup, &gggv::sweep::Hooks::default()).unwrap();
+//! let result = gggv::sweep::run_setup(&setup, &gggv::sweep::Hooks::default()).unwrap();
 //! let ay = result.runs[0].ay_corr_mps2.unwrap();
 //! assert!((ay - 396f64.sqrt()).abs() < 1e-9); // √(20² − 2²), the analytic answer
 //! ```

@@ -51,7 +51,7 @@ fn setup() -> Setup {
 /// The sweep, run once for all tests of this file.
 fn result() -> &'static SweepResult {
     static RESULT: OnceLock<SweepResult> = OnceLock::new();
-    RESULT.get_or_init(|| sweep::run(&setup(), &Hooks::default()).unwrap())
+    RESULT.get_or_init(|| sweep::run_setup(&setup(), &Hooks::default()).unwrap())
 }
 
 fn analytic_ay(ax: f64) -> Option<f64> {
@@ -210,7 +210,7 @@ fn exports_are_deterministic_and_formats_are_built_once() {
     let b = files(Format::ALL);
     assert_eq!(a, b);
     // Across thread counts as well (the sweep is bit-identical, and so are the files).
-    let one = sweep::run(
+    let one = sweep::run_setup(
         &{
             let mut s = setup();
             s.grid.gz = Range::single(9.81);
@@ -539,7 +539,7 @@ fn grids_that_cannot_make_a_polar_set_are_refused() {
     let mut s = setup();
     s.grid.v = Range::single(30.0);
     s.grid.ax = Range::new(-10.0, 10.0, 3);
-    let one_speed = sweep::run(&s, &Hooks::default()).unwrap();
+    let one_speed = sweep::run_setup(&s, &Hooks::default()).unwrap();
     let e = refusal(&one_speed, Format::Tumrt);
     assert!(
         e.contains("grid.v") && e.contains("at least 2 speeds"),

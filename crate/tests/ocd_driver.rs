@@ -1,4 +1,4 @@
-//! The OCD model under the QSS driver (`gggv::maneuver::run`): the MF52/DEFAULT run at
+//! The OCD model under the QSS driver (`gggv::maneuver::run_target`): the MF52/DEFAULT run at
 //! v = 40 m/s, g̃ = 9.81, a_x = 0 against the paper's reference implementation
 //! (a_y·cosβ = 12.668517 at 4 ms, 12.668533 at 1 ms), and a diverging model that must fail
 //! cleanly.
@@ -15,7 +15,7 @@ const TARGET: Target = Target {
 
 fn run(name: &str, settings: &ManeuverSettings) -> RunResult {
     let mut model = OcdModel::builtin(name).unwrap();
-    let r = maneuver::run(
+    let r = maneuver::run_target(
         &mut model,
         &TARGET,
         settings,

@@ -137,7 +137,7 @@ fn setup_of(grid: &str) -> Setup {
 #[test]
 fn shards_are_balanced_and_never_empty() {
     let setup = setup_of(r#"{"model": "validation"}"#);
-    let whole = sweep::run(&setup, &Hooks::default()).unwrap();
+    let whole = sweep::run_setup(&setup, &Hooks::default()).unwrap();
     for n in [2, 3, 7, 50] {
         let parts: Vec<PartResult> = (1..=n)
             .map(|i| {
@@ -298,6 +298,6 @@ fn part_results_read_back_and_versions_are_not_mixed() {
     assert!(e.to_string().contains("merge parts of one version"), "{e}");
     assert_eq!(
         export::to_csv(&sweep::merge(parts).unwrap()),
-        export::to_csv(&sweep::run(&setup, &Hooks::default()).unwrap())
+        export::to_csv(&sweep::run_setup(&setup, &Hooks::default()).unwrap())
     );
 }

@@ -2,7 +2,7 @@
 //!
 //! Glue only: setups are built by the core ([`Setup::from_options`], [`Range::parse`],
 //! [`Setup::with_overrides`], [`Setup::from_text`], [`share::decode`]), sweeps run in the
-//! core ([`sweep::run`]) and files are written by the core's writers ([`export::to_csv`],
+//! core ([`sweep::run_setup`]) and files are written by the core's writers ([`export::to_csv`],
 //! [`export::to_json`], [`export::write_exports`]). Every error of the core becomes a
 //! `ValueError` with the core's message (a write error an `OSError`, a cancelled sweep a
 //! `KeyboardInterrupt`).
@@ -655,7 +655,7 @@ fn with_signals<T: Send>(
     })
 }
 
-/// Runs `setup`'s sweep ([`sweep::run`]) as [`with_signals`] describes.
+/// Runs `setup`'s sweep ([`sweep::run_setup`]) as [`with_signals`] describes.
 #[pyfunction]
 #[pyo3(signature = (setup, threads=None, progress=None))]
 fn run_sweep(
@@ -667,7 +667,7 @@ fn run_sweep(
     let setup = setup.get().inner.clone();
     let total = setup.grid.values().map_err(py_err)?.len();
     let result = with_signals(py, threads, total, progress.as_ref(), |hooks| {
-        sweep::run(&setup, hooks)
+        sweep::run_setup(&setup, hooks)
     })?;
     Ok(PySweepResult {
         inner: Arc::new(result),

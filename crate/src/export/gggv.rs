@@ -213,7 +213,7 @@ mod tests {
         setup.grid.v = Range::single(40.0);
         setup.grid.gz = Range::single(9.81);
         setup.grid.ax = Range::new(-30.0, 20.0, 50);
-        let result = crate::sweep::run(&setup, &crate::sweep::Hooks::default()).unwrap();
+        let result = crate::sweep::run_setup(&setup, &crate::sweep::Hooks::default()).unwrap();
         let back = from_json(&to_json(&result), "gggv.json").unwrap();
         assert_eq!(back, result);
         assert_eq!(to_csv(&back), to_csv(&result));

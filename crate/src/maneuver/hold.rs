@@ -226,7 +226,7 @@ impl<'a> Hold<'a> {
     }
 
     /// Runs the test on `plant` (which it advances) and returns it with tan β at its end.
-    pub fn run<M: VehicleModel>(
+    pub fn run_on<M: VehicleModel>(
         mut self,
         plant: &mut Plant<M>,
         record: Option<&mut super::plant::Recorder<'_>>,

@@ -14,7 +14,7 @@
 //! 5. **Result.** a_y at the limit, corrected for side slip:
 //!    a_y,corr = a_y cosβ − a_x sinβ (paper eq. 4).
 //!
-//! Each phase is a small type with its own stop rules; the loop in [`run`] only steps the
+//! Each phase is a small type with its own stop rules; the loop in [`run_target`] only steps the
 //! model ([`plant::Plant`]) and hands each sample to the current phase. A run keeps no state
 //! outside this function, so runs never influence each other.
 
@@ -369,7 +369,7 @@ pub struct TimeSeries {
 /// [`TimeSeries::holds`]). `cancel` is polled every few thousand steps; a cancelled run ends
 /// with [`StopReason::Cancelled`]. `model` is left in the state of the main trajectory's last
 /// step.
-pub fn run<M: VehicleModel>(
+pub fn run_target<M: VehicleModel>(
     model: &mut M,
     target: &Target,
     s: &ManeuverSettings,

@@ -10,7 +10,7 @@
 //! bisection; once three steady holds lie below the smallest δ the car left, the √-law fold
 //! through them places the next hold (`fold.rs`). It stops when two fits in a row agree, a
 //! fit agrees with the bottleneck of a car that left, the bracket is narrow enough, or after
-//! `hold.max_holds` holds. The result is the fold of the final holds (`fold::fold_fit`).
+//! `search.max_holds` holds. The result is the fold of the final holds (`fold::fold_fit`).
 
 use std::borrow::Cow;
 
@@ -67,7 +67,7 @@ pub(super) fn hold<M: VehicleModel>(
     let i0 = plant.steps;
     let mut rec = record.map(|series| Recorder::new(series, &plant.model, i0, 0.0));
     let (test, q) = Hold::new(cx, delta_start, delta, move_s, from_steady)
-        .run(&mut plant, rec.as_mut())
+        .run_on(&mut plant, rec.as_mut())
         .ok()?;
     Some((test, plant, q))
 }

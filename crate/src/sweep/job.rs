@@ -41,15 +41,16 @@ pub struct Task {
 
 impl Task {
     /// Runs the task on a fresh copy of the prepared model.
-    pub fn run(
+    pub fn run_on(
         &self,
         prepared: &Prepared,
         record: Option<&mut TimeSeries>,
         cancel: Option<&AtomicBool>,
     ) -> RunResult {
-        let mut result = prepared
-            .model()
-            .run(prepared.setup(), &self.target, record, cancel);
+        let mut result =
+            prepared
+                .model()
+                .run_target(prepared.setup(), &self.target, record, cancel);
         result.adaptive = self.probe;
         result
     }
@@ -380,7 +381,7 @@ pub fn drive(job: &Mutex<Job>, hooks: &Hooks) -> Result<()> {
             if cancelled() {
                 return;
             }
-            let result = task.run(&prepared, None, Some(cancel));
+            let result = task.run_on(&prepared, None, Some(cancel));
             let total = {
                 let mut j = lock();
                 if let Some(f) = hooks.on_result {
@@ -419,7 +420,7 @@ mod tests {
     fn any_order_of_asking_and_telling_gives_the_sweep() {
         for json in [r#"{"grid": {"gz": "9.81", "v": "30:50:3"}}"#, ADAPTIVE] {
             let s = setup(json);
-            let whole = super::super::run(&s, &Hooks::default()).unwrap();
+            let whole = super::super::run_setup(&s, &Hooks::default()).unwrap();
             for batch in [1, 5, usize::MAX] {
                 let mut job = Job::new(&s, Part::Whole).unwrap();
                 let prepared = job.prepared_sweep().clone();
@@ -429,7 +430,7 @@ mod tests {
                     assert!(!tasks.is_empty(), "an unfinished job with nothing out asks");
                     tasks.reverse();
                     for t in tasks {
-                        job.tell(t.id, t.run(&prepared, None, None));
+                        job.tell(t.id, t.run_on(&prepared, None, None));
                     }
                     rounds = job.progress().rounds;
                 }
@@ -461,7 +462,7 @@ mod tests {
     #[test]
     fn a_set_of_slices_runs_those_slices_as_the_sweep_does() {
         let s = setup(ADAPTIVE);
-        let whole = super::super::run(&s, &Hooks::default()).unwrap();
+        let whole = super::super::run_setup(&s, &Hooks::default()).unwrap();
         let ranges = whole.slice_ranges().unwrap();
         let job = super::super::run_job(
             Job::new(&s, Part::Slices(vec![4, 1])).unwrap(),
@@ -487,7 +488,7 @@ mod tests {
         job.cancel();
         assert!(job.next_batch(10).is_empty());
         let prepared = job.prepared_sweep().clone();
-        job.tell(t.id, t.run(&prepared, None, Some(job.cancel_flag())));
+        job.tell(t.id, t.run_on(&prepared, None, Some(job.cancel_flag())));
         assert_eq!(job.runs().unwrap_err(), Error::Cancelled);
         let cancel = AtomicBool::new(true);
         let hooks = Hooks {
@@ -495,7 +496,7 @@ mod tests {
             ..Hooks::default()
         };
         assert_eq!(
-            super::super::run(&setup("{}"), &hooks).unwrap_err(),
+            super::super::run_setup(&setup("{}"), &hooks).unwrap_err(),
             Error::Cancelled
         );
     }

@@ -198,14 +198,14 @@ impl SweepResult {
 
 /// A model ready to run: built and checked once, cloned fresh for every run. Its type is
 /// chosen once, when it is built ([`crate::registry::Params::build`]); each run is then one
-/// virtual call into [`maneuver::run`] compiled for that type, with static calls for every
+/// virtual call into [`maneuver::run_target`] compiled for that type, with static calls for every
 /// step.
 #[derive(Clone)]
 pub struct PreparedModel(Arc<dyn Runner>);
 
 /// A built model of some type `M`, behind the one virtual call per run.
 trait Runner: Send + Sync {
-    fn run(
+    fn run_target(
         &self,
         setup: &Setup,
         target: &Target,
@@ -221,7 +221,7 @@ trait Runner: Send + Sync {
 struct Proto<M>(M);
 
 impl<M: VehicleModel + Clone + Send + Sync> Runner for Proto<M> {
-    fn run(
+    fn run_target(
         &self,
         setup: &Setup,
         target: &Target,
@@ -229,7 +229,7 @@ impl<M: VehicleModel + Clone + Send + Sync> Runner for Proto<M> {
         cancel: Option<&AtomicBool>,
     ) -> RunResult {
         let mut model = self.0.clone();
-        maneuver::run::<M>(
+        maneuver::run_target::<M>(
             &mut model,
             target,
             &setup.maneuver,
@@ -293,14 +293,14 @@ impl PreparedModel {
     }
 
     /// Runs one target on a fresh copy of the model (static dispatch inside the run).
-    pub fn run(
+    pub fn run_target(
         &self,
         setup: &Setup,
         target: &Target,
         record: Option<&mut TimeSeries>,
         cancel: Option<&AtomicBool>,
     ) -> RunResult {
-        self.0.run(setup, target, record, cancel)
+        self.0.run_target(setup, target, record, cancel)
     }
 
     /// A held-steering test of δ = `delta_rad` from straight running at `target`
@@ -360,12 +360,12 @@ pub fn run_single(setup: &Setup, target: &Target) -> Result<(RunResult, TimeSeri
     }
     let model = PreparedModel::new(setup)?;
     let mut ts = TimeSeries::default();
-    let result = model.run(setup, target, Some(&mut ts), None);
+    let result = model.run_target(setup, target, Some(&mut ts), None);
     Ok((result, ts))
 }
 
 /// A sweep ready to run: setup checked, grid expanded, model built. A [`Job`] hands out its
-/// runs; [`run`] runs it whole.
+/// runs; [`run_setup`] runs it whole.
 #[derive(Clone, Debug)]
 pub struct Prepared {
     setup: Setup,
@@ -417,17 +417,17 @@ impl Prepared {
         cancel: Option<&AtomicBool>,
     ) -> RunResult {
         self.model
-            .run(&self.setup, &self.grid.target(index), record, cancel)
+            .run_target(&self.setup, &self.grid.target(index), record, cancel)
     }
 }
 
 /// Runs the whole grid of `setup` (and its adaptive refinement when the setup asks for it)
 /// as one [`Job`] ([`run_job`]).
-pub fn run(setup: &Setup, hooks: &Hooks) -> Result<SweepResult> {
+pub fn run_setup(setup: &Setup, hooks: &Hooks) -> Result<SweepResult> {
     run_job(Job::new(setup, Part::Whole)?, hooks)?.into_sweep_result()
 }
 
-/// Runs one [`Part`] of the grid of `setup` (see [`run`]), for [`merge`].
+/// Runs one [`Part`] of the grid of `setup` (see [`run_setup`]), for [`merge`].
 pub fn run_part(setup: &Setup, part: Part, hooks: &Hooks) -> Result<PartResult> {
     run_job(Job::new(setup, part)?, hooks)?.into_part_result()
 }

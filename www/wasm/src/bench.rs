@@ -41,7 +41,7 @@ pub fn us_per_step(setup: &Setup, now_us: impl Fn() -> f64) -> gggv::Result<(f64
     let mut steps = 0;
     for _ in 0..REPEAT {
         let t = now_us();
-        let r = model.run(setup, &BENCH_TARGET, None, None);
+        let r = model.run_target(setup, &BENCH_TARGET, None, None);
         best = best.min((now_us() - t) / r.steps.max(1) as f64);
         steps = r.steps;
     }

@@ -275,7 +275,7 @@ impl SweepJob {
             }
             left -= tasks.len();
             for task in tasks {
-                let r = task.run(&shared.prepared, None, Some(&shared.cancel));
+                let r = task.run_on(&shared.prepared, None, Some(&shared.cancel));
                 shared.job().tell(task.id, r);
                 shared.fresh().push(task.id);
             }
@@ -345,7 +345,7 @@ impl SweepJob {
             ))
         })?;
         let mut ts = gggv::maneuver::TimeSeries::default();
-        let r = task.run(&self.shared.prepared, Some(&mut ts), None);
+        let r = task.run_on(&self.shared.prepared, Some(&mut ts), None);
         Ok(records::series(&r, &ts))
     }
 }
@@ -436,7 +436,7 @@ mod tests {
     #[test]
     fn an_adaptive_sweep_in_batches_is_the_clis() {
         let setup = parse_setup(ADAPTIVE).unwrap();
-        let cli = export::to_csv(&sweep::run(&setup, &Hooks::default()).unwrap());
+        let cli = export::to_csv(&sweep::run_setup(&setup, &Hooks::default()).unwrap());
         for batch in [1, 7, 1000] {
             let (records, csv) = run_in_batches(ADAPTIVE, batch);
             assert_eq!(csv, cli, "batch {batch}");
@@ -455,7 +455,7 @@ mod tests {
         let json = r#"{"grid": {"gz": "9.81", "mu": "0.6:1:2", "v": "30:40:2",
             "ax": "-30:20:5", "ax_adaptive_tol_mps2": 1.0}}"#;
         let setup = parse_setup(json).unwrap();
-        let cli = export::to_csv(&sweep::run(&setup, &Hooks::default()).unwrap());
+        let cli = export::to_csv(&sweep::run_setup(&setup, &Hooks::default()).unwrap());
         let (records, csv) = run_in_batches(json, 13);
         assert_eq!(csv, cli);
         assert!(

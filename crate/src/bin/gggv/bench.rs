@@ -30,7 +30,7 @@ fn us_per_step(setup: &Setup) -> Result<(f64, u64), String> {
     let mut steps = 0;
     for _ in 0..5 {
         let t = Instant::now();
-        let r = model.run(setup, &target, None, None);
+        let r = model.run_target(setup, &target, None, None);
         let us = t.elapsed().as_secs_f64() * 1e6 / r.steps.max(1) as f64;
         best = best.min(us);
         steps = r.steps;
@@ -54,7 +54,7 @@ fn sweep_cpu_s(threads: Option<usize>) -> Result<f64, String> {
         ..Hooks::default()
     };
     let c0 = cpu::process_seconds();
-    sweep::run(&setup, &hooks).map_err(|e| e.to_string())?;
+    sweep::run_setup(&setup, &hooks).map_err(|e| e.to_string())?;
     Ok(cpu::process_seconds() - c0)
 }
 
@@ -68,14 +68,14 @@ fn mf52_sweep() -> Result<(f64, u64), String> {
     setup.grid.ax = gggv::setup::Range::new(-25.0, 15.0, 11);
     setup.maneuver.dt_s = 0.004;
     let c0 = cpu::process_seconds();
-    let r = sweep::run(&setup, &Hooks::default()).map_err(|e| e.to_string())?;
+    let r = sweep::run_setup(&setup, &Hooks::default()).map_err(|e| e.to_string())?;
     Ok((
         cpu::process_seconds() - c0,
         r.runs.iter().map(|x| x.steps).sum(),
     ))
 }
 
-pub fn run(as_json: bool) -> Result<(), String> {
+pub fn command(as_json: bool) -> Result<(), String> {
     let mut per_step = serde_json::Map::new();
     let mut steps_per_run = Vec::new();
     for name in registry::names() {

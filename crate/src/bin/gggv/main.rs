@@ -227,10 +227,10 @@ fn main() -> ExitCode {
     let outcome = match cli.command {
         Command::Sweep(a) => cmd_sweep(a),
         Command::Run(a) => cmd_run(a),
-        Command::Bench(a) => bench::run(a.json),
+        Command::Bench(a) => bench::command(a.json),
         Command::Export(a) => cmd_export(a),
         Command::Merge(a) => cmd_merge(a),
-        Command::Verify(a) => match verify::run(a) {
+        Command::Verify(a) => match verify::command(a) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::from(1),
             Err(e) => Err(e),

@@ -19,7 +19,7 @@ pub struct VerifyArgs {
 
 /// Runs the check, prints the table and writes verify.csv beside the gggv.json. `Ok(false)`
 /// when any run disagrees.
-pub fn run(a: VerifyArgs) -> Result<bool, String> {
+pub fn command(a: VerifyArgs) -> Result<bool, String> {
     let path = if a.result.is_dir() {
         a.result.join("gggv.json")
     } else {
