@@ -32,7 +32,7 @@ mod result;
 mod search;
 mod settings;
 mod steady;
-mod words;
+pub mod words;
 
 use std::sync::atomic::AtomicBool;
 

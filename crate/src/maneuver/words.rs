@@ -1,7 +1,143 @@
-//! Why a run stopped, in a sentence: the one text the CLI (`gggv run`), the page (hover and
-//! single-run inspector) and the Python package show.
+//! A run in words: why it stopped, where it ran, what it found and how the stability search
+//! got there. The one text the CLI (`gggv run`), the page (hover and single-run inspector)
+//! and the Python package show.
 
-use super::{RunResult, StopDetail, StopReason};
+use super::{LimitMethod, RunResult, StopDetail, StopReason, Target, Verdict};
+
+/// Whether a text names the μ of a run: in a sweep of several μ (`grid_mus`), or of one μ
+/// other than 1. The one rule of the hover, the inspector's title, the κ and 3-D charts' μ
+/// and the download names.
+pub fn shows_mu(grid_mus: &[f64], mu: f64) -> bool {
+    grid_mus.len() > 1 || mu != 1.0
+}
+
+/// A number as Rust (and the CLI) writes it: the shortest text that reads back as the same
+/// number, never "-0".
+pub fn number(x: f64) -> String {
+    format!("{}", x + 0.0)
+}
+
+/// A number with `digits` decimals (never "-0.000").
+pub fn fixed(x: f64, digits: usize) -> String {
+    format!("{:.*}", digits, x + 0.0)
+}
+
+/// "v = 30 m/s, g̃ = 9.81 m/s², μ = 0.8, a_x = `ax` m/s²" (μ only where [`shows_mu`]).
+pub fn target_words(t: &Target, grid_mus: &[f64], ax: &str) -> String {
+    let mu = if shows_mu(grid_mus, t.mu) {
+        format!(", μ = {}", number(t.mu))
+    } else {
+        String::new()
+    };
+    format!(
+        "v = {} m/s, g̃ = {} m/s²{mu}, a_x = {ax} m/s²",
+        number(t.v_mps),
+        number(t.gz_mps2)
+    )
+}
+
+/// ", a_y,max = 19.8997 m/s², κ = 151.37 m/s²/rad" for the values a run has.
+pub fn limit_values(ay_corr: Option<f64>, kappa: Option<f64>) -> String {
+    let mut s = String::new();
+    if let Some(ay) = ay_corr.filter(|x| x.is_finite()) {
+        s += &format!(", a_y,max = {} m/s²", fixed(ay, 4));
+    }
+    if let Some(k) = kappa.filter(|x| x.is_finite()) {
+        s += &format!(", κ = {} m/s²/rad", fixed(k, 2));
+    }
+    s
+}
+
+/// Where a limit value comes from, in words.
+pub fn limit_method_words(method: LimitMethod) -> &'static str {
+    match method {
+        LimitMethod::RampPeak => {
+            "the ramp's a_y peak (a clean understeer peak: the car was steady there)"
+        }
+        LimitMethod::RampLastStable => "the ramp's last stable sample before the instability",
+        LimitMethod::RampReference => "the reference's scoring of the ramp",
+        LimitMethod::StabilitySearch => "the stability search (held-steering tests)",
+    }
+}
+
+/// The columns of [`RunResult::hold_cells`].
+pub const HOLD_COLUMNS: [&str; 6] = [
+    "#",
+    "held δ [rad]",
+    "verdict",
+    "a_y,corr [m/s²]",
+    "β [rad]",
+    "held [s]",
+];
+
+impl Verdict {
+    /// serde's name of a verdict: steady, leaving, undecided.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Steady => "steady",
+            Verdict::Leaving => "leaving",
+            Verdict::Undecided => "undecided",
+        }
+    }
+}
+
+impl RunResult {
+    /// Why the run stopped, in a sentence ([`stop_sentence`]).
+    pub fn stop_sentence(&self) -> String {
+        stop_sentence(self.stop_reason, self.stop.as_ref())
+    }
+
+    /// "v = 30 m/s, g̃ = 9.81 m/s², a_x = 0 m/s² → understeer, a_y,max = 19.8997 m/s², κ =
+    /// 151.37 m/s²/rad": the single-run title (μ as [`shows_mu`] says for `grid_mus`).
+    pub fn title(&self, grid_mus: &[f64]) -> String {
+        format!(
+            "{} → {}{}",
+            target_words(&self.target, grid_mus, &number(self.target.ax_mps2)),
+            self.status.as_str(),
+            limit_values(self.ay_corr_mps2, self.kappa_mps2_per_rad)
+        )
+    }
+
+    /// What the stability search found against the ramp alone: "the ramp alone gave a_y,corr
+    /// = 7.5512 m/s² at δ = 0.017000 rad; the held-steering tests give 7.0712 m/s² at δ =
+    /// 0.016760 rad (the fitted fold)"; `None` for a run without a search.
+    pub fn hold_summary(&self) -> Option<String> {
+        let l = self
+            .limit
+            .as_ref()
+            .filter(|l| l.method == LimitMethod::StabilitySearch)?;
+        let found = match self.ay_corr_mps2 {
+            Some(ay) => format!("{} m/s² at δ = {} rad", fixed(ay, 4), fixed(l.delta_rad, 6)),
+            None => "no steady state".to_string(),
+        };
+        Some(format!(
+            "the ramp alone gave a_y,corr = {} m/s² at δ = {} rad; the held-steering tests give {found}{}",
+            fixed(l.ramp_ay_corr_mps2, 4),
+            fixed(l.ramp_delta_rad, 6),
+            if l.fold.is_some() { " (the fitted fold)" } else { "" }
+        ))
+    }
+
+    /// The held-steering tests of the stability search as text cells ([`HOLD_COLUMNS`]), with
+    /// the precisions `gggv run` and the inspector show; none for a run without a search.
+    pub fn hold_cells(&self) -> Vec<[String; 6]> {
+        let holds = self.limit.as_ref().map_or(&[][..], |l| &l.holds[..]);
+        holds
+            .iter()
+            .enumerate()
+            .map(|(k, h)| {
+                [
+                    (k + 1).to_string(),
+                    fixed(h.delta_rad, 7),
+                    h.verdict.as_str().to_string(),
+                    fixed(h.ay_corr_mps2, 4),
+                    fixed(h.beta_rad, 5),
+                    fixed(h.held_s, 1),
+                ]
+            })
+            .collect()
+    }
+}
 
 /// The wheels of a stop as the subject of a sentence, and whether it is plural: "the front
 /// wheels", "the rear-left wheel", "all four wheels".
@@ -41,13 +177,6 @@ fn wheel_words(names: &[String]) -> String {
                 _ => format!("{} wheels", list.join(" and ")),
             }
         }
-    }
-}
-
-impl RunResult {
-    /// Why the run stopped, in a sentence ([`stop_sentence`]).
-    pub fn stop_sentence(&self) -> String {
-        stop_sentence(self.stop_reason, self.stop.as_ref())
     }
 }
 
@@ -160,5 +289,18 @@ mod tests {
             "beyond the traction limit: the rear-right and front-right wheels spin at 1.2 s"
         );
         assert!(stop_sentence(StopReason::TractionLimit, None).contains("oscillating"));
+    }
+
+    #[test]
+    fn verdicts_read_as_their_json_names_and_numbers_as_rust_writes_them() {
+        for v in [Verdict::Steady, Verdict::Leaving, Verdict::Undecided] {
+            assert_eq!(serde_json::to_value(v).unwrap(), v.as_str());
+        }
+        assert_eq!(number(-0.0), "0");
+        assert_eq!(number(9.81), "9.81");
+        assert_eq!(fixed(-0.0, 3), "0.000");
+        assert!(!shows_mu(&[1.0], 1.0));
+        assert!(shows_mu(&[0.8], 0.8));
+        assert!(shows_mu(&[0.8, 1.0], 1.0));
     }
 }

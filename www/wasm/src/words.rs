@@ -2,60 +2,22 @@
 //! run of the sweep on hover, the single-run inspector's title, its held-steering tests, and
 //! the comparison's differences in words. The page formats no value itself.
 //!
-//! `gggv run` (the CLI's `print_run`) prints the same quantities line by line with the same
-//! precisions; these one-line forms belong in the core (`maneuver/words.rs`) once the CLI
-//! prints them too.
+//! The sentences about a run are the core's (`gggv::maneuver::words`, which `gggv run`
+//! prints too); this module reads the page's records and JSON into them.
 
-use gggv::maneuver::{LimitMethod, RunResult, Target};
+use gggv::maneuver::words::{self, limit_values, target_words, HOLD_COLUMNS};
+pub use gggv::maneuver::words::{fixed, number};
+use gggv::maneuver::{RunResult, Target};
 use gggv::setup::{fields, Difference};
 use serde_json::Value;
 use wasm_bindgen::prelude::*;
 
 use crate::records::{sentence_of, status_of, Field};
 
-/// Whether a text names the μ of a run: in a sweep of several μ (`grid_mus`), or of one μ
-/// other than 1. The one rule of the hover, the inspector's title, the κ and 3-D charts' μ
-/// and the download names.
+/// Whether a text names the μ of a run ([`words::shows_mu`], the core's one rule).
 #[wasm_bindgen(js_name = showsMu)]
 pub fn shows_mu(grid_mus: &[f64], mu: f64) -> bool {
-    grid_mus.len() > 1 || mu != 1.0
-}
-
-/// A number as Rust (and the CLI) writes it: the shortest text that reads back as the same
-/// number, never "-0".
-pub fn number(x: f64) -> String {
-    format!("{}", x + 0.0)
-}
-
-/// A number with `digits` decimals (never "-0.000").
-pub fn fixed(x: f64, digits: usize) -> String {
-    format!("{:.*}", digits, x + 0.0)
-}
-
-/// "v = 30 m/s, g̃ = 9.81 m/s², μ = 0.8, a_x = `ax` m/s²" (μ only where [`shows_mu`]).
-fn point(t: &Target, grid_mus: &[f64], ax: &str) -> String {
-    let mu = if shows_mu(grid_mus, t.mu) {
-        format!(", μ = {}", number(t.mu))
-    } else {
-        String::new()
-    };
-    format!(
-        "v = {} m/s, g̃ = {} m/s²{mu}, a_x = {ax} m/s²",
-        number(t.v_mps),
-        number(t.gz_mps2)
-    )
-}
-
-/// ", a_y,max = 19.8997 m/s², κ = 151.37 m/s²/rad" for the values a run has.
-fn limit_values(ay_corr: Option<f64>, kappa: Option<f64>) -> String {
-    let mut s = String::new();
-    if let Some(ay) = ay_corr.filter(|x| x.is_finite()) {
-        s += &format!(", a_y,max = {} m/s²", fixed(ay, 4));
-    }
-    if let Some(k) = kappa.filter(|x| x.is_finite()) {
-        s += &format!(", κ = {} m/s²/rad", fixed(k, 2));
-    }
-    s
+    words::shows_mu(grid_mus, mu)
 }
 
 /// The g-g and κ charts' hover text of a run from its record (`RECORD_STRIDE` numbers; see
@@ -73,7 +35,7 @@ pub fn describe_record(record: &[f64], grid_mus: &[f64], probe: bool) -> Result<
         v_mps: field(Field::VMps),
         ax_mps2: field(Field::AxMps2),
     };
-    let mut s = point(&target, grid_mus, &fixed(target.ax_mps2, 3));
+    let mut s = target_words(&target, grid_mus, &fixed(target.ax_mps2, 3));
     if probe {
         s += " (adaptive probe)";
     }
@@ -107,16 +69,7 @@ fn parse_result(json: &str) -> Result<RunResult, JsError> {
 #[wasm_bindgen(js_name = describeResult)]
 pub fn describe_result(result_json: &str, grid_mus: &[f64]) -> Result<String, JsError> {
     let r = parse_result(result_json)?;
-    Ok(result_title(&r, grid_mus))
-}
-
-fn result_title(r: &RunResult, grid_mus: &[f64]) -> String {
-    format!(
-        "{} → {}{}",
-        point(&r.target, grid_mus, &number(r.target.ax_mps2)),
-        r.status.as_str(),
-        limit_values(r.ay_corr_mps2, r.kappa_mps2_per_rad)
-    )
+    Ok(r.title(grid_mus))
 }
 
 /// What the stability search of a run result (JSON) found against the ramp alone: "the ramp
@@ -124,70 +77,15 @@ fn result_title(r: &RunResult, grid_mus: &[f64]) -> String {
 /// m/s² at δ = 0.016760 rad (the fitted fold)"; `null` for a run without a search.
 #[wasm_bindgen(js_name = holdSummary)]
 pub fn hold_summary(result_json: &str) -> Result<Option<String>, JsError> {
-    let r = parse_result(result_json)?;
-    let Some(l) = r
-        .limit
-        .as_ref()
-        .filter(|l| l.method == LimitMethod::StabilitySearch)
-    else {
-        return Ok(None);
-    };
-    let found = match r.ay_corr_mps2 {
-        Some(ay) => format!("{} m/s² at δ = {} rad", fixed(ay, 4), fixed(l.delta_rad, 6)),
-        None => "no steady state".to_string(),
-    };
-    Ok(Some(format!(
-        "the ramp alone gave a_y,corr = {} m/s² at δ = {} rad; the held-steering tests give {found}{}",
-        fixed(l.ramp_ay_corr_mps2, 4),
-        fixed(l.ramp_delta_rad, 6),
-        if l.fold.is_some() {
-            " (the fitted fold)"
-        } else {
-            ""
-        }
-    )))
+    Ok(parse_result(result_json)?.hold_summary())
 }
 
-/// The columns of [`hold_rows`].
-pub const HOLD_COLUMNS: [&str; 6] = [
-    "#",
-    "held δ [rad]",
-    "verdict",
-    "a_y,corr [m/s²]",
-    "β [rad]",
-    "held [s]",
-];
-
-/// The held-steering tests of a run result (JSON) as a table, `{columns, rows}` as JSON, each
-/// row's cells as text with the precisions `gggv run` prints them with; no rows for a run
-/// without a search.
+/// The held-steering tests of a run result (JSON) as a table, `{columns, rows}` as JSON
+/// ([`RunResult::hold_cells`]); no rows for a run without a search.
 #[wasm_bindgen(js_name = holdRows)]
 pub fn hold_rows(result_json: &str) -> Result<String, JsError> {
-    let r = parse_result(result_json)?;
-    let holds = r.limit.as_ref().map_or(&[][..], |l| &l.holds[..]);
-    let rows: Vec<[String; 6]> = holds
-        .iter()
-        .enumerate()
-        .map(|(k, h)| {
-            [
-                (k + 1).to_string(),
-                fixed(h.delta_rad, 7),
-                verdict_name(h.verdict),
-                fixed(h.ay_corr_mps2, 4),
-                fixed(h.beta_rad, 5),
-                fixed(h.held_s, 1),
-            ]
-        })
-        .collect();
+    let rows = parse_result(result_json)?.hold_cells();
     Ok(serde_json::json!({ "columns": HOLD_COLUMNS, "rows": rows }).to_string())
-}
-
-/// serde's name of a verdict (steady, leaving, undecided).
-fn verdict_name(v: gggv::maneuver::Verdict) -> String {
-    serde_json::to_value(v)
-        .ok()
-        .and_then(|j| j.as_str().map(String::from))
-        .expect("a verdict serialises as its name")
 }
 
 /// A setting's value in words: a range as `min:max:count` (what `--v` takes), one value as
@@ -265,7 +163,7 @@ mod tests {
             "{hover}"
         );
         assert!(hover.ends_with(&format!(", {} steps", r.steps)), "{hover}");
-        let title = result_title(&r, &[1.0]);
+        let title = r.title(&[1.0]);
         assert!(
             title.starts_with(
                 "v = 30 m/s, g̃ = 9.81 m/s², a_x = 0 m/s² → understeer, a_y,max = 19.8997 m/s²"
@@ -273,7 +171,7 @@ mod tests {
             "{title}"
         );
         // μ is named in a sweep of several μ, or of one μ other than 1.
-        assert!(result_title(&r, &[0.8, 1.0]).contains(", μ = 1, a_x"));
+        assert!(r.title(&[0.8, 1.0]).contains(", μ = 1, a_x"));
         let probe = describe_record(&record, &[1.0], true).unwrap();
         assert!(probe.contains("a_x = 0.000 m/s² (adaptive probe): understeer"));
     }
@@ -293,7 +191,7 @@ mod tests {
             hover.ends_with(&format!(". Why: {}.", r.stop_sentence())),
             "{hover}"
         );
-        assert!(result_title(&r, &[1.0]).ends_with("a_x = -25 m/s² → infeasible"));
+        assert!(r.title(&[1.0]).ends_with("a_x = -25 m/s² → infeasible"));
         assert_eq!(
             hold_summary(&serde_json::to_string(&r).unwrap()).unwrap(),
             None
@@ -344,12 +242,5 @@ mod tests {
         );
         assert_eq!(tire, "tire: PCX1 (front left): 1.5 → 1.6");
         assert_eq!(value_text(&json!([0.0, 0.5])), "[0, 0.5]");
-    }
-
-    #[test]
-    fn numbers_never_read_minus_zero() {
-        assert_eq!(number(-0.0), "0");
-        assert_eq!(fixed(-0.0, 3), "0.000");
-        assert_eq!(number(9.81), "9.81");
     }
 }

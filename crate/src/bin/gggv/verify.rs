@@ -13,7 +13,7 @@ pub struct VerifyArgs {
     /// The folder of an earlier sweep (its gggv.json), or the gggv.json itself.
     result: PathBuf,
     /// Worker threads (default: all cores). The check does not depend on it.
-    #[arg(long, value_name = "N", value_parser = super::threads)]
+    #[arg(long, value_name = "N", value_parser = crate::args::threads)]
     threads: Option<usize>,
 }
 
