@@ -1,7 +1,7 @@
 // The parameter editor: every setting of the setup in labelled groups with units, the default
 // beside each changed value, errors shown at the field.
 
-/** Label, unit and options of every setting by its key in the setup, and the groups: the
+/** Label, unit, help and options of every setting by its key in the setup, and the groups: the
  *  core's table (`editorFields()` of the wasm API), set once the module is loaded. */
 export const FIELDS = {};
 const GROUPS = [];
@@ -67,10 +67,12 @@ export class Editor {
   }
 
   field(path, value) {
-    const { label, unit, options } = FIELDS[path] ?? { label: path, unit: '', options: [] };
+    const { label, unit, options, help } = FIELDS[path] ?? { label: path, unit: '', options: [], help: '' };
     const row = el('div', { class: 'field', 'data-field': path });
     const id = `f-${path}`;
-    row.append(el('label', { for: isRange(value) ? `${id}.min` : id }, label, unit ? el('span', { class: 'unit' }, ` [${unit}]`) : null));
+    // The setting's doc comment (the core's words) as the label's tooltip.
+    const labelAttrs = help ? { for: isRange(value) ? `${id}.min` : id, title: help } : { for: isRange(value) ? `${id}.min` : id };
+    row.append(el('label', labelAttrs, label, unit ? el('span', { class: 'unit' }, ` [${unit}]`) : null));
     const inputs = el('div', { class: 'inputs' });
     if (path === 'maneuver.procedure') {
       // Another preset replaces every manoeuvre setting (onProcedure).

@@ -4,8 +4,9 @@
 use gggv::setup::fields::{self, FieldInfo, GROUPS};
 use wasm_bindgen::prelude::*;
 
-/// `{"groups": [[table, title], …], "fields": {key: {label, unit, options: [[value, text], …]}}}`
-/// as JSON: every setting of a setup but the OCD parameters.
+/// `{"groups": [[table, title], …], "fields": {key: {label, unit, help, options: [[value,
+/// text], …]}}}` as JSON: every setting of a setup but the OCD parameters (`help`: what the
+/// setting does, its doc comment; "" where there is none).
 #[wasm_bindgen(js_name = editorFields)]
 pub fn editor_fields() -> String {
     let fields: serde_json::Map<String, serde_json::Value> = fields::FIELDS
@@ -13,7 +14,12 @@ pub fn editor_fields() -> String {
         .map(|f: &FieldInfo| {
             (
                 f.key.to_string(),
-                serde_json::json!({ "label": f.label, "unit": f.unit, "options": f.options }),
+                serde_json::json!({
+                    "label": f.label,
+                    "unit": f.unit,
+                    "help": f.help,
+                    "options": f.options,
+                }),
             )
         })
         .collect();
@@ -39,6 +45,11 @@ mod tests {
             serde_json::json!(["front", "the front tires"])
         );
         assert_eq!(v["groups"][0][0], "validation");
+        // A manoeuvre setting carries its doc comment as help.
+        let help = v["fields"]["maneuver.ramp.target_ay_rate_mps3"]["help"]
+            .as_str()
+            .unwrap();
+        assert!(help.contains("m/s³"), "{help}");
         let w: serde_json::Value =
             serde_json::from_str(&ocd_words("vehicle_dynamics_double_track.mass_vehicle_kg"))
                 .unwrap();

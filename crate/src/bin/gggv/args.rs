@@ -69,7 +69,7 @@ pub(crate) struct Common {
     #[arg(long, value_name = "NAME")]
     pub(crate) procedure: Option<ProcedureArg>,
     /// Override one setting by its key in gggv.json's "setup", e.g.
-    /// --set validation.mass_kg=900 or --set maneuver.target_ay_rate_mps3=0.5, or one OCD
+    /// --set validation.mass_kg=900 or --set maneuver.ramp.target_ay_rate_mps3=0.5, or one OCD
     /// parameter by its upstream key, e.g.
     /// --set vehicle_dynamics_double_track.mass_vehicle_kg=850 (tire keys take * for all four
     /// wheels; tables take [a, b, ...]). Repeatable.
