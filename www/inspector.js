@@ -4,7 +4,7 @@
 // (a chart over time and the table, in the core's words and numbers).
 
 import * as W from './pkg-st/gggv_web.js';
-import { HOLD_NOTE, PHASES, wireDownloads } from './charts.js';
+import { wireDownloads } from './charts.js';
 import { $, app, core, message } from './state.js';
 import { post } from './worker-client.js';
 import { describeRun, drawAll, fileName } from './views.js';
@@ -16,6 +16,10 @@ export function inspect(index) {
   post({ type: 'single', id: app.sweepId, index });
   drawAll();
 }
+
+/** Each phase explained, `{name: [title, text]}`: the core's words (`Phase::explanation`). */
+let phaseWords = null;
+const explained = () => (phaseWords ??= JSON.parse(W.phaseWords()));
 
 /** The options of the hold chart of run result `r`: the limit it found, as a_y·cosβ. */
 const holdsOptions = (r) => JSON.stringify({ limit_ay_vf_mps2: r.ay_vf_mps2 ?? null });
@@ -45,8 +49,8 @@ function phaseNotes(m) {
   const list = $('phase-notes');
   list.replaceChildren();
   core.phaseNames.forEach((key, code) => {
-    if (!present.has(code) || !PHASES[key]) return;
-    const [title, text] = PHASES[key];
+    if (!present.has(code) || key === 'hold' || !explained()[key]) return;
+    const [title, text] = explained()[key];
     const li = document.createElement('li');
     li.className = `phase-${key}`;
     const b = document.createElement('b');
@@ -67,7 +71,7 @@ function showHolds(m, json) {
     return;
   }
   box.hidden = false;
-  $('hold-why').textContent = HOLD_NOTE;
+  $('hold-why').textContent = explained().hold[1];
   $('hold-summary').textContent = `Here ${summary}.` +
     ' The chart draws each hold\'s a_y·cosβ from its start, numbered as in the table: the steady ones level off, the ones the car left climb away.';
   try {

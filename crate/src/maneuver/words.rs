@@ -2,7 +2,7 @@
 //! got there. The one text the CLI (`gggv run`), the page (hover and single-run inspector)
 //! and the Python package show.
 
-use super::{LimitMethod, RunResult, StopDetail, StopReason, Target, Verdict};
+use super::{LimitMethod, Phase, RunResult, StopDetail, StopReason, Target, Verdict};
 
 /// Whether a text names the μ of a run: in a sweep of several μ (`grid_mus`), or of one μ
 /// other than 1. The one rule of the hover, the inspector's title, the κ and 3-D charts' μ
@@ -69,6 +69,79 @@ pub const HOLD_COLUMNS: [&str; 6] = [
     "β [rad]",
     "held [s]",
 ];
+
+impl Phase {
+    /// The phase explained for teaching, as the single-run inspector shows it: (title, text).
+    /// For [`Phase::Hold`], why the ramp alone is not enough and what the held-steering tests
+    /// of the stability search do.
+    pub fn explanation(self) -> (&'static str, &'static str) {
+        match self {
+            Phase::Settle => (
+                "Settle",
+                "The external forces F_x,ext = −m·a_x and F_z,ext = −m·(g̃ − 9.81) ramp in while \
+                 the speed PID holds v. The tires now carry the loads of the target accelerations, \
+                 but the car does not speed up or slow down. Should braked wheels lock or driven \
+                 wheels spin, the target is beyond the tires' braking or traction limit and the \
+                 run stops.",
+            ),
+            Phase::SettleCheck => (
+                "Settle check",
+                "The car did not settle in time. The speed PID's torque is held fixed for a while \
+                 to tell the car from the driver: if the car keeps oscillating with its inputs \
+                 fixed, it cannot hold this a_x at this speed (a braking or traction limit); if \
+                 the oscillation dies out, the controller drove it, and the settle starts again \
+                 with gentler gains.",
+            ),
+            Phase::StepTest => (
+                "Gain test",
+                "On the settled car a small steering step Δδ is applied and held (by gggv's \
+                 procedure until the lateral response is steady). The lateral acceleration it \
+                 produces gives the gain κ = Δa_y/Δδ, which sets the ramp rate δ̇ = (target rate \
+                 of a_y)/κ, 1 m/s³ by default: slow enough to stay quasi-steady.",
+            ),
+            Phase::StepReturn => (
+                "Return (reference)",
+                "The reference procedure steers back to straight and waits for a_y to decay before \
+                 ramping.",
+            ),
+            Phase::WaitRamp => (
+                "Wait",
+                "κ is known; the ramp starts on the next settled, calm sample.",
+            ),
+            Phase::Ramp => (
+                "Ramp",
+                "The steering rises at δ̇, so a_y rises at about the target rate. The ramp ends at \
+                 the understeer peak (a_y has stopped rising), at open-loop instability (the yaw \
+                 rate departs from a_y·cosβ/v, or that error grows fast) or at the steering limit. \
+                 States are saved on the way for the stability search.",
+            ),
+            Phase::Stopped => (
+                "Stop",
+                "The run ends. At a clean understeer peak (the car steady there) the ramp's a_y \
+                 peak is the limit, corrected for side slip. Any other end of the ramp (an \
+                 instability, the steering limit, a peak the car was not steady at) is decided by \
+                 the held-steering tests of the stability search below; the reference procedure, \
+                 which has none, scores the ramp itself. A run stopped before the ramp has no \
+                 limit.",
+            ),
+            Phase::Hold => (
+                "Held-steering tests",
+                "Why the ramp alone is not enough: where the limit is oversteer, the steady states \
+                 end in a fold. Just above the largest stable steering angle the car does not spin \
+                 at once; it drifts for tens of seconds with a_y still climbing and small \
+                 yaw-error signals, so any ramp, at any rate, runs past the fold and counts the \
+                 a_y of a beginning spin. The stability search therefore holds the steering fixed \
+                 at chosen angles, each reached slowly from a state on the branch (the end of the \
+                 steady hold just below, or a state saved during the ramp), and watches whether \
+                 a_y·cosβ, β and the yaw rate settle (steady) or run away (leaving). The limit is \
+                 the largest a_y the car holds: the fold of the steady holds just below the \
+                 smallest angle the car left, the top of the cubic δ(a_y) through four of them \
+                 (with three, the fit a_f − c·√(δ_f − δ)), where it lies close above the best \
+                 steady hold; otherwise that hold itself.",
+            ),
+        }
+    }
+}
 
 impl Verdict {
     /// serde's name of a verdict: steady, leaving, undecided.

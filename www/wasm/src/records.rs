@@ -101,6 +101,20 @@ pub fn phase_names() -> Vec<String> {
     names(<Phase as VariantNames>::VARIANTS)
 }
 
+/// Each phase explained for teaching (the core's [`Phase::explanation`]): `{name: [title,
+/// text], …}` as JSON, by the names of [`phase_names`].
+#[wasm_bindgen(js_name = phaseWords)]
+pub fn phase_words() -> String {
+    let words: serde_json::Map<String, serde_json::Value> = <Phase as VariantArray>::VARIANTS
+        .iter()
+        .map(|p| {
+            let (title, text) = p.explanation();
+            (p.as_str().to_string(), serde_json::json!([title, text]))
+        })
+        .collect();
+    serde_json::Value::Object(words).to_string()
+}
+
 /// The stop-reason names (a run result's `stop_reason` is one of them).
 #[wasm_bindgen(js_name = stopReasonNames)]
 pub fn stop_reason_names() -> Vec<String> {
@@ -399,15 +413,22 @@ mod tests {
             .collect()
     }
 
-    /// The page's texts are keyed by the Rust names: a phase each (the held-steering tests
-    /// have their own note), no stop reason (those are the core's sentences), and the page
-    /// reads no record by a number.
+    /// The page's texts are the core's: every phase explained by [`phase_words`] (under the
+    /// names of [`phase_names`]), no stop reason or phase text of its own, and the page reads
+    /// no record by a number.
     #[test]
-    fn the_pages_texts_are_keyed_by_the_rust_names() {
+    fn the_pages_texts_are_the_cores_and_keyed_by_the_rust_names() {
         let charts = include_str!("../../charts.js");
         assert!(!charts.contains("STOP_REASONS"));
-        let explained: Vec<String> = phase_names().into_iter().filter(|p| p != "hold").collect();
-        assert_eq!(js_keys(charts, "PHASES"), explained);
+        assert!(!charts.contains("PHASES") && !charts.contains("HOLD_NOTE"));
+        let words: serde_json::Value = serde_json::from_str(&phase_words()).unwrap();
+        let mut keys: Vec<String> = words.as_object().unwrap().keys().cloned().collect();
+        keys.sort();
+        let mut names = phase_names();
+        names.sort();
+        assert_eq!(keys, names);
+        assert_eq!(words["step_test"][0], "Gain test");
+        assert!(words["hold"][1].as_str().unwrap().contains("fold"));
         for js in [
             include_str!("../../main.js"),
             include_str!("../../sweep-worker.js"),
