@@ -202,6 +202,16 @@ impl Job {
         &self.cancel
     }
 
+    /// [`drive`]s the job behind `job` to the end on a rayon pool of `hooks.threads` threads
+    /// (or the current pool), as [`run_job`](super::run_job) does, but leaves the job with
+    /// the caller, so that another thread can follow it while it runs: lock the mutex for its
+    /// [`Job::progress`], set its [`Job::cancel_flag`] to stop it (without `hooks.cancel`, the
+    /// flag `drive` polls). The Python extension runs its sweeps so, following them from the
+    /// thread that holds the GIL.
+    pub fn drive_in_pool(job: &Mutex<Job>, hooks: &Hooks) -> Result<()> {
+        super::in_pool(hooks.threads, || drive(job, hooks))
+    }
+
     /// Whether every run of the part is in (refinement included).
     pub fn is_done(&self) -> bool {
         self.complete.is_some()
@@ -478,6 +488,38 @@ mod tests {
         for bad in [vec![], vec![1, 1], vec![6]] {
             assert!(Job::new(&s, Part::Slices(bad)).is_err());
         }
+    }
+
+    /// A job driven on a pool of its own is followed from another thread through its mutex
+    /// and stopped by its own cancel flag, as the Python extension does it.
+    #[test]
+    fn a_job_in_a_pool_is_followed_and_cancelled_from_another_thread() {
+        let hooks = Hooks {
+            threads: Some(2),
+            ..Hooks::default()
+        };
+        let s = setup(ADAPTIVE);
+        let job = Mutex::new(Job::new(&s, Part::Whole).unwrap());
+        Job::drive_in_pool(&job, &hooks).unwrap();
+        let job = job.into_inner().unwrap();
+        assert_eq!(job.progress().done, job.progress().total);
+        let whole = super::super::run_setup(&s, &Hooks::default()).unwrap();
+        assert_eq!(job.into_sweep_result().unwrap(), whole);
+
+        let long = setup(r#"{"grid": {"gz": "9.81", "v": "30:50:10", "ax": "-30:20:300"}}"#);
+        let job = Mutex::new(Job::new(&long, Part::Whole).unwrap());
+        let cancel = job.lock().unwrap().cancel_flag().clone();
+        std::thread::scope(|scope| {
+            let worker = scope.spawn(|| Job::drive_in_pool(&job, &hooks));
+            while job.lock().unwrap().progress().done == 0 {
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+            cancel.store(true, Ordering::Relaxed);
+            assert_eq!(worker.join().unwrap(), Err(Error::Cancelled));
+        });
+        let job = job.into_inner().unwrap();
+        assert!(job.is_cancelled());
+        assert!(job.progress().done < job.progress().total);
     }
 
     /// A cancelled job hands out nothing more and has no result.

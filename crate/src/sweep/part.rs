@@ -1,6 +1,8 @@
 //! Which runs a part of a sweep holds: the whole grid, a [`Shard`] dealt by expected cost,
 //! or a set of (g̃, μ, v) slices.
 
+use std::ops::RangeInclusive;
+
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -29,6 +31,37 @@ impl Shard {
             ));
         }
         Ok(Shard { index, count })
+    }
+
+    /// How many shards the grid of `setup` can be split into: from 1 to one per run for a
+    /// cube, to one per (g̃, μ, v) slice for an adaptive sweep (its refinement needs whole
+    /// slices). The limits [`Part::Shard`] is checked against (`gggv sweep --shard I/N`).
+    pub fn counts(setup: &Setup, grid: &GridValues) -> RangeInclusive<usize> {
+        let most = if is_adaptive(setup) {
+            grid.slices()
+        } else {
+            grid.len()
+        };
+        1..=most
+    }
+
+    /// The number of runs each of `count` shards of the grid of `setup` starts with, shard 1
+    /// first, as [`Part::Shard`] deals them: its grid points for a cube, the coarse runs of
+    /// its slices for an adaptive sweep (which its refinement adds to). Refuses a count the
+    /// grid does not allow ([`Shard::counts`]) in the words of `gggv sweep --shard`. A
+    /// scheduler's progress counts by them (the Python package's Dask sweeps).
+    pub fn sizes(setup: &Setup, grid: &GridValues, count: usize) -> Result<Vec<usize>> {
+        Members::of(setup, grid, &Part::Shard(Shard::new(1, count)?))?;
+        let (items, runs_each) = if is_adaptive(setup) {
+            (grid.slices(), grid.ax.len())
+        } else {
+            (grid.len(), 1)
+        };
+        let mut sizes = vec![0; count];
+        for k in 0..items {
+            sizes[dealt_to(k, count)] += runs_each;
+        }
+        Ok(sizes)
     }
 }
 
@@ -70,6 +103,10 @@ pub enum Part {
     Slices(Vec<usize>),
 }
 
+fn is_adaptive(setup: &Setup) -> bool {
+    setup.grid.ax_adaptive_tol_mps2 > 0.0
+}
+
 /// What a part runs: grid points of a cube, or whole slices of an adaptive sweep.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(super) enum Members {
@@ -92,22 +129,25 @@ pub(super) fn by_expected_cost(grid: &GridValues, indices: &mut [usize]) {
     });
 }
 
-/// Deals `items` (in the order given, most expensive first) to `count` parts like cards,
-/// back and forth (1, 2, …, N, N, …, 2, 1, 1, 2, …), so every part gets its share of the
-/// long and the short ones; returns part `index` (0-based), increasing.
+/// The part (0-based) that the `k`-th item goes to when items are dealt to `count` parts
+/// like cards, back and forth (1, 2, …, N, N, …, 2, 1, 1, 2, …).
+fn dealt_to(k: usize, count: usize) -> usize {
+    let (round, seat) = (k / count, k % count);
+    if round % 2 == 0 {
+        seat
+    } else {
+        count - 1 - seat
+    }
+}
+
+/// Deals `items` (in the order given, most expensive first) to `count` parts ([`dealt_to`]),
+/// so every part gets its share of the long and the short ones; returns part `index`
+/// (0-based), increasing.
 fn deal(items: &[usize], index: usize, count: usize) -> Vec<usize> {
     let mut mine: Vec<usize> = items
         .iter()
         .enumerate()
-        .filter(|(k, _)| {
-            let (round, seat) = (k / count, k % count);
-            let part = if round % 2 == 0 {
-                seat
-            } else {
-                count - 1 - seat
-            };
-            part == index
-        })
+        .filter(|&(k, _)| dealt_to(k, count) == index)
         .map(|(_, &i)| i)
         .collect();
     mine.sort_unstable();
@@ -116,21 +156,22 @@ fn deal(items: &[usize], index: usize, count: usize) -> Vec<usize> {
 
 impl Members {
     pub(super) fn of(setup: &Setup, grid: &GridValues, part: &Part) -> Result<Self> {
-        let adaptive = setup.grid.ax_adaptive_tol_mps2 > 0.0;
+        let adaptive = is_adaptive(setup);
         let n_slices = grid.slices();
+        let most = *Shard::counts(setup, grid).end();
         match part {
             Part::Whole if adaptive => Ok(Members::Slices((0..n_slices).collect())),
             Part::Whole => Ok(Members::Points((0..grid.len()).collect())),
             &Part::Shard(Shard { index, count }) => {
                 Shard::new(index, count)?;
                 if adaptive {
-                    if count > n_slices {
+                    if count > most {
                         return Err(Error::invalid(
                             "shard",
                             format!("{index}/{count}"),
                             format!(
                                 "an adaptive sweep is sharded by whole (g̃, μ, v) slices, and \
-                                 this grid has {n_slices}: at most {n_slices} shards"
+                                 this grid has {most}: at most {most} shards"
                             ),
                         ));
                     }
@@ -142,11 +183,11 @@ impl Members {
                     });
                     Ok(Members::Slices(deal(&slices, index - 1, count)))
                 } else {
-                    if count > grid.len() {
+                    if count > most {
                         return Err(Error::invalid(
                             "shard",
                             format!("{index}/{count}"),
-                            format!("at most one shard per run: this grid has {}", grid.len()),
+                            format!("at most one shard per run: this grid has {most}"),
                         ));
                     }
                     let mut points: Vec<usize> = (0..grid.len()).collect();
@@ -224,5 +265,41 @@ mod tests {
         assert_eq!(all, items);
         assert!((0..5).all(|p| (4..=5).contains(&deal(&items, p, 5).len())));
         assert_eq!(deal(&[9, 8, 7, 6], 0, 2), vec![6, 9]);
+    }
+
+    /// The shard counts a grid allows, and the runs each shard of them starts with: its
+    /// points as a job lays them out, every grid point in one shard; an adaptive sweep's
+    /// shards hold whole slices.
+    #[test]
+    fn shard_counts_and_sizes_are_the_dealt_parts() {
+        let cube = r#"{"grid": {"gz": "9.81", "v": "30:50:3", "ax": "-30:20:5"}}"#;
+        let adaptive = r#"{"grid": {"gz": "9.81", "v": "30:50:4", "ax": "-30:20:5",
+            "ax_adaptive_tol_mps2": 1.0}}"#;
+        for (json, slices) in [(cube, false), (adaptive, true)] {
+            let setup = Setup::from_text(json, "test", None, None).unwrap();
+            let grid = setup.grid.values().unwrap();
+            let most = if slices { 4 } else { grid.len() };
+            assert_eq!(Shard::counts(&setup, &grid), 1..=most);
+            for count in [1, 3, most] {
+                let parts: Vec<Vec<usize>> = (1..=count)
+                    .map(|i| {
+                        let part = Part::Shard(Shard::new(i, count).unwrap());
+                        Members::of(&setup, &grid, &part).unwrap().points(&grid)
+                    })
+                    .collect();
+                let sizes: Vec<usize> = parts.iter().map(Vec::len).collect();
+                assert_eq!(Shard::sizes(&setup, &grid, count).unwrap(), sizes);
+                let mut all = parts.concat();
+                all.sort_unstable();
+                assert_eq!(all, (0..grid.len()).collect::<Vec<_>>());
+                if slices {
+                    assert!(sizes.iter().all(|n| n % grid.ax.len() == 0));
+                }
+            }
+            let e = Shard::sizes(&setup, &grid, most + 1)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(&format!("has {most}")), "{e}");
+        }
     }
 }
