@@ -308,6 +308,33 @@ fn help_explains_units() {
     }
 }
 
+/// Every keyword of the Python package's `gggv.Setup(...)` (the core's `Options::NAMES`) is
+/// a flag of `gggv sweep`: the name with `-` for `_`, but for the exceptions named here.
+#[test]
+fn every_setup_keyword_is_a_sweep_flag() {
+    const FLAG_EXCEPTIONS: &[(&str, &str)] = &[("insert_zero_ax", "--no-insert-zero")];
+    let o = gggv(&["sweep", "--help"]);
+    assert_ok(&o);
+    let help = String::from_utf8_lossy(&o.stdout);
+    let is_flag_char = |c: char| c.is_ascii_alphanumeric() || c == '-' || c == '_';
+    for name in gggv::setup::Options::NAMES {
+        let flag = FLAG_EXCEPTIONS.iter().find(|(n, _)| n == name).map_or_else(
+            || format!("--{}", name.replace('_', "-")),
+            |(_, f)| f.to_string(),
+        );
+        // The whole flag, not the start of a longer one (--v of --verbose).
+        let found = help.match_indices(&flag).any(|(at, _)| {
+            let before = help[..at].chars().next_back();
+            let after = help[at + flag.len()..].chars().next();
+            !before.is_some_and(is_flag_char) && !after.is_some_and(is_flag_char)
+        });
+        assert!(
+            found,
+            "sweep --help lacks {flag} (the keyword {name}): {help}"
+        );
+    }
+}
+
 #[test]
 fn bench_json_has_the_documented_keys_and_nothing_else() {
     let o = gggv(&["bench", "--json"]);

@@ -43,6 +43,28 @@ pub struct Options {
     pub insert_zero_ax: Option<bool>,
 }
 
+impl Options {
+    /// The options by name, in the order they are listed: the keywords of the Python
+    /// package's `gggv.Setup(...)`. Each is `gggv sweep`'s flag with `_` written `-`, but
+    /// `insert_zero_ax`, whose flag is `--no-insert-zero` (it only turns the zero off).
+    /// `config` is not among them: Python reads a setup file with `Setup.load(path, ...)`.
+    pub const NAMES: &'static [&'static str] = &[
+        "model",
+        "v",
+        "gz",
+        "ax",
+        "mu",
+        "dt",
+        "ax_adaptive",
+        "set",
+        "procedure",
+        "mu_axles",
+        "cdiff",
+        "brake_balance",
+        "insert_zero_ax",
+    ];
+}
+
 /// Whether a `--model` value names a parameter file rather than a registry model.
 pub fn is_model_file(model: &str) -> bool {
     model.ends_with(".json") || model.contains('/')
