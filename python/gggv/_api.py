@@ -5,14 +5,13 @@ from __future__ import annotations
 import itertools
 import json
 import numbers
-from typing import Callable, Mapping, Optional, Sequence, Union
+from typing import Mapping, Optional, Sequence
 
 import numpy as np
 
-from . import _gggv
+from . import _dask, _gggv
+from ._progress import ProgressArg, _Bar
 from ._result import AXES, VARIABLES, Result, _require
-
-ProgressArg = Union[bool, None, Callable[[int, int], None]]
 
 
 def _check_setup(setup) -> _gggv.Setup:
@@ -40,53 +39,6 @@ def _check_shards(shards) -> Optional[int]:
     return int(shards)
 
 
-class _Bar:
-    """Progress as (done, total) calls: tqdm where installed (tqdm.auto: notebooks too),
-    a callable of the caller's, or nothing. A study's sweeps count on from each other."""
-
-    def __init__(self, progress: ProgressArg, total: int, desc: str):
-        self._bar = None
-        self._call = None
-        self._offset = 0  # runs of the sweeps before this one
-        self._rest = 0  # coarse runs of the sweeps after this one
-        if callable(progress):
-            self._call = progress
-        elif progress:
-            try:
-                from tqdm.auto import tqdm
-            except ImportError:
-                tqdm = None
-            if tqdm is not None:
-                self._bar = tqdm(total=total, desc=desc, unit="run", leave=False)
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        if self._bar is not None:
-            self._bar.close()
-        return False
-
-    def part(self, offset: int, rest: int):
-        """The next sweep of a study starts after `offset` runs; `rest` coarse runs follow."""
-        self._offset, self._rest = offset, rest
-
-    def update(self, done: int, total: int):
-        # The core's total grows with an adaptive refinement's rounds.
-        done += self._offset
-        total += self._offset + self._rest
-        if self._call is not None:
-            self._call(done, total)
-        if self._bar is not None:
-            self._bar.total = total
-            self._bar.n = done
-            self._bar.refresh()
-
-    @property
-    def callback(self):
-        return self.update if (self._bar is not None or self._call is not None) else None
-
-
 def sweep(setup: _gggv.Setup, threads: Optional[int] = None, progress: ProgressArg = True,
           client=None, shards: Optional[int] = None) -> Result:
     """Runs the sweep of `setup` and returns its :class:`Result`.
@@ -102,8 +54,6 @@ def sweep(setup: _gggv.Setup, threads: Optional[int] = None, progress: ProgressA
     _check_setup(setup)
     threads = _check_threads(threads)
     if client is not None:
-        from . import _dask
-
         return _dask.sweep(client, setup, threads, progress, _check_shards(shards))
     with _Bar(progress, len(setup), f"gggv {setup.model}") as bar:
         core = _gggv.run_sweep(setup, threads, bar.callback)
@@ -206,8 +156,6 @@ def study(setup: _gggv.Setup, params: Mapping[str, Sequence], client=None,
     combos = list(itertools.product(*values))
     setups = [setup.with_set(dict(zip(keys, combo))) for combo in combos]
     if client is not None:
-        from . import _dask
-
         results = _dask.sweeps(client, setups, threads, progress)
     else:
         results = []

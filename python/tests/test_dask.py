@@ -74,3 +74,45 @@ def test_shards_are_refused_as_the_cli_refuses_them(client):
         gggv._gggv.merge_shards(parts[:2])
     with pytest.raises(ValueError, match="2/3"):
         gggv._gggv.merge_shards(parts + parts[1:2])
+
+
+ADAPTIVE5 = dict(model="validation", v="30:50:5", gz=9.81, ax="-30:20:6", ax_adaptive=1)
+
+
+def test_shard_sizes_of_an_adaptive_sweep_are_the_cores():
+    import json
+
+    from gggv import _dask
+
+    adaptive = gggv.Setup(**ADAPTIVE5)
+    assert gggv._gggv.shard_counts(adaptive) == (1, 5)
+    for count in (1, 2, 3, 5):
+        sizes = _dask.shard_sizes(adaptive, count)
+        assert sum(sizes) == len(adaptive)
+        # The coarse runs of each shard's part, as the core ran it.
+        coarse = [
+            sum(not r["adaptive"] for r in json.loads(gggv._gggv.run_shard(adaptive, i, count))["runs"])
+            for i in range(1, count + 1)
+        ]
+        assert sizes == coarse, count
+    with pytest.raises(ValueError, match="at most 5 shards"):
+        _dask.shard_sizes(adaptive, 6)
+    cube = gggv.Setup(model="validation", v="30:50:3", gz=9.81, ax="-30:20:6")
+    assert gggv._gggv.shard_counts(cube) == (1, len(cube))
+    assert _dask.shard_sizes(cube, 4) == [
+        len(json.loads(gggv._gggv.run_shard(cube, i, 4))["runs"]) for i in range(1, 5)]
+
+
+def test_progress_on_dask_counts_every_run_of_an_adaptive_sweep(client):
+    adaptive = gggv.Setup(**ADAPTIVE5)
+    calls = []
+    r = gggv.sweep(adaptive, client=client, shards=3,
+                   progress=lambda done, total: calls.append((done, total)))
+    assert r == gggv.sweep(adaptive, progress=False)
+    assert len(calls) == 3, "one call per finished shard"
+    assert calls[-1] == (len(r), len(r)) and len(r) > len(adaptive)
+    assert all(d <= t for d, t in calls)
+    calls.clear()
+    gggv.study(adaptive, {"validation.mass_kg": [800, 900]}, client=client,
+               progress=lambda done, total: calls.append((done, total)))
+    assert len(calls) == 2 and calls[-1][0] == calls[-1][1] > 2 * len(adaptive)
