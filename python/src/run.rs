@@ -51,7 +51,7 @@ type Waited = (
 );
 
 /// Runs `job` to the end on the core's pool of `threads` workers (default all cores,
-/// [`Job::drive_in_pool`]) from a thread of its own, with the GIL released, and gives it back
+/// [`sweep::drive_in_pool`]) from a thread of its own, with the GIL released, and gives it back
 /// done. The calling thread follows the job: every [`POLL`] it reads the job's
 /// [`Job::progress`] and calls `progress(done, total)` when that moved (the total grows with
 /// an adaptive refinement's rounds), and checks for signals. A `KeyboardInterrupt` (Ctrl-C),
@@ -76,7 +76,7 @@ fn follow(
         let (tx, rx) = mpsc::sync_channel(1);
         let worker = s.spawn(move || {
             // A panic drops the sender unsent: the receiver sees it disconnected.
-            let _ = tx.send(Job::drive_in_pool(job_ref, hooks_ref));
+            let _ = tx.send(sweep::drive_in_pool(job_ref, hooks_ref));
         });
         let mut rx = rx;
         let outcome = loop {

@@ -202,16 +202,6 @@ impl Job {
         &self.cancel
     }
 
-    /// [`drive`]s the job behind `job` to the end on a rayon pool of `hooks.threads` threads
-    /// (or the current pool), as [`run_job`](super::run_job) does, but leaves the job with
-    /// the caller, so that another thread can follow it while it runs: lock the mutex for its
-    /// [`Job::progress`], set its [`Job::cancel_flag`] to stop it (without `hooks.cancel`, the
-    /// flag `drive` polls). The Python extension runs its sweeps so, following them from the
-    /// thread that holds the GIL.
-    pub fn drive_in_pool(job: &Mutex<Job>, hooks: &Hooks) -> Result<()> {
-        super::in_pool(hooks.threads, || drive(job, hooks))
-    }
-
     /// Whether every run of the part is in (refinement included).
     pub fn is_done(&self) -> bool {
         self.complete.is_some()
@@ -500,7 +490,7 @@ mod tests {
         };
         let s = setup(ADAPTIVE);
         let job = Mutex::new(Job::new(&s, Part::Whole).unwrap());
-        Job::drive_in_pool(&job, &hooks).unwrap();
+        super::super::drive_in_pool(&job, &hooks).unwrap();
         let job = job.into_inner().unwrap();
         assert_eq!(job.progress().done, job.progress().total);
         let whole = super::super::run_setup(&s, &Hooks::default()).unwrap();
@@ -510,7 +500,7 @@ mod tests {
         let job = Mutex::new(Job::new(&long, Part::Whole).unwrap());
         let cancel = job.lock().unwrap().cancel_flag().clone();
         std::thread::scope(|scope| {
-            let worker = scope.spawn(|| Job::drive_in_pool(&job, &hooks));
+            let worker = scope.spawn(|| super::super::drive_in_pool(&job, &hooks));
             while job.lock().unwrap().progress().done == 0 {
                 std::thread::sleep(std::time::Duration::from_millis(1));
             }

@@ -436,8 +436,17 @@ pub fn run_part(setup: &Setup, part: Part, hooks: &Hooks) -> Result<PartResult> 
 /// and gives it back done.
 pub fn run_job(job: Job, hooks: &Hooks) -> Result<Job> {
     let job = Mutex::new(job);
-    in_pool(hooks.threads, || drive(&job, hooks))?;
+    drive_in_pool(&job, hooks)?;
     Ok(job.into_inner().unwrap_or_else(|e| e.into_inner()))
+}
+
+/// [`drive`]s the job behind `job` to the end on a rayon pool of `hooks.threads` threads (or
+/// the current pool), as [`run_job`] does, but leaves the job with the caller, so that
+/// another thread can follow it while it runs: lock the mutex for its [`Job::progress`], set
+/// its [`Job::cancel_flag`] to stop it (without `hooks.cancel`, the flag `drive` polls). The
+/// Python extension runs its sweeps so, following them from the thread that holds the GIL.
+pub fn drive_in_pool(job: &Mutex<Job>, hooks: &Hooks) -> Result<()> {
+    in_pool(hooks.threads, || drive(job, hooks))
 }
 
 /// Runs `f` on a rayon pool of `threads` threads, or on the current pool.
