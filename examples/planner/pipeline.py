@@ -44,7 +44,8 @@ FULL = dict(
     name="full",
     v=(10.0, 90.0, 5),  # TUMRT's V range (10..90 m/s) at 5 speeds instead of 20
     g=(0.5 * G_EARTH, 3.5 * G_EARTH, 5),  # TUMRT's g̃ range (0.5..3.5 g) at 5 values instead of 20
-    ax=(-60.0, 40.0, 21),  # gggv's a_x grid: 5 m/s² apart, covers every feasible end
+    ax=(-60.0, 40.0, 21),  # gggv's coarse a_x grid: 5 m/s² apart, covers every feasible end
+    ax_adaptive=0.5,  # both ends of each slice's feasible a_x range (and its bends) refined to 0.5 m/s²
     n_alpha=40,  # TUMRT's NLP angles (instead of 250)
     tumrt_diagram=True,
     smooth=True,
@@ -55,6 +56,7 @@ QUICK = dict(
     v=(30.0, 90.0, 3),
     g=(0.5 * G_EARTH, 3.5 * G_EARTH, 3),
     ax=(-60.0, 40.0, 21),
+    ax_adaptive=0.5,
     n_alpha=0,
     tumrt_diagram=False,
     smooth=False,
@@ -108,7 +110,7 @@ def sh(cmd, log, cwd=None, env=None):
 def our_sweep(gggv, cfg, out):
     d = os.path.join(out, "gggv-sweep")
     cmd = [gggv, "sweep", "--model", CAR, "--v", rng(cfg["v"]), "--gz", rng(cfg["g"]),
-           "--ax", rng(cfg["ax"]), "--brake-balance", "0.5", "--cdiff", "1",
+           "--ax", rng(cfg["ax"]), "--ax-adaptive", repr(cfg["ax_adaptive"]), "--brake-balance", "0.5", "--cdiff", "1",
            "--export", "tumrt", "--out", d]
     sh(cmd, os.path.join(out, "logs", "gggv-sweep.log"))
     with open(os.path.join(out, "logs", "gggv-sweep.log")) as f:
@@ -389,10 +391,16 @@ def main():
     ap.add_argument("out_dir")
     args = ap.parse_args()
     cfg = QUICK if args.quick else FULL
-    tracks = ["lvms"] if args.quick else [t for t in os.environ.get("PLANNER_TRACKS", "lvms").split(",") if t]
-    for t in tracks:
+    # PLANNER_TRACKS (full run only): comma-separated TRACK[:STEP_M], e.g. "lvms,mount_panorama:5";
+    # STEP_M is the smoothing step (the planner's ds), default cfg["track_step_m"] (TUMRT's 2 m).
+    spec = "lvms" if args.quick else os.environ.get("PLANNER_TRACKS", "lvms")
+    tracks, track_step = [], {}
+    for item in [x for x in spec.split(",") if x]:
+        t, _, st = item.partition(":")
         if t not in TRACKS:
             sys.exit(f"PLANNER_TRACKS: unknown track {t!r} (known: {', '.join(TRACKS)})")
+        tracks.append(t)
+        track_step[t] = float(st) if st else cfg["track_step_m"]
     out = os.path.abspath(args.out_dir)
     tumrt_dir = os.path.abspath(args.tumrt_dir)
     os.makedirs(os.path.join(out, "logs"), exist_ok=True)
@@ -425,12 +433,13 @@ def main():
 
     track_csv = {}
     for t in tracks:
-        raw = steps.run(f"TUMRT gen_3d_track_data.py ({t})", track_3d, copy, t, cfg, out)
+        tcfg = dict(cfg, track_step_m=track_step[t])
+        raw = steps.run(f"TUMRT gen_3d_track_data.py ({t})", track_3d, copy, t, tcfg, out)
         if cfg["smooth"]:
-            track_csv[t] = steps.run(f"TUMRT smooth_3d_track.py ({t}, {cfg['track_step_m']:g} m)", track_smooth, copy, t, cfg, out)
+            track_csv[t] = steps.run(f"TUMRT smooth_3d_track.py ({t}, {track_step[t]:g} m)", track_smooth, copy, t, tcfg, out)
         else:
-            track_csv[t] = steps.run(f"resample unsmoothed track ({t}, {cfg['track_step_m']:g} m)", track_resample,
-                                     raw, cfg["track_step_m"], out, t)
+            track_csv[t] = steps.run(f"resample unsmoothed track ({t}, {track_step[t]:g} m)", track_resample,
+                                     raw, track_step[t], out, t)
 
     lines = {}
     for t in tracks:

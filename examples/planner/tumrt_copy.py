@@ -93,6 +93,10 @@ def copy_and_patch(src, dst):
     if os.path.exists(dst):
         shutil.rmtree(dst)
     shutil.copytree(src, dst, ignore=shutil.ignore_patterns(".git", "__pycache__", "doc"))
+    for d, _, files in os.walk(dst):  # the checkout may be read-only; its copy must not be
+        os.chmod(d, 0o755)
+        for f in files:
+            os.chmod(os.path.join(d, f), 0o644)
     applied = []
     for rel, name, old, new, why in FIXES:
         path = os.path.join(dst, rel)
