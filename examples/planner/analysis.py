@@ -268,7 +268,7 @@ def write_report(cfg, out, veh, caps, D, ours, rows, status_count, failed, L, tr
                  f"{np.max(x['rat']['gggv'][:, 0]):.4f} | {np.max(x['rat'][d if d in x['rat'] else 'gggv'][:, 1]):.4f} |")
     o.append("")
     o.append("`gggv` is our sweep's export with the AV21's power limit applied (below); `gggv-nopower` (full run "
-             "only, not in laptimes.csv) is the same export without it, to show what the power limit is worth; "
+             "only, not in laptimes.csv) is the export as gggv wrote it (no power limit, gggv's own diamond fit), to show what the power limit is worth; "
              "`tumrt` is TUMRT's own diagram (gen_gg_diagrams.py) of the same car on the same grid. All lines use "
              "TUMRT's racing-line settings unchanged (diamond mode, gg_margin 0, its IPOPT options, its neglect flags).\n")
     for t in tracks:
@@ -309,7 +309,12 @@ def write_report(cfg, out, veh, caps, D, ours, rows, status_count, failed, L, tr
              "engine limit. TUMRT's NLP has F_x·u ≤ P_max = "
              f"{veh['P_max'] / 1000:g} kW. The pipeline intersects each slice of our export with a_x ≤ "
              "(P_max/v − ½ρ C_D A v²)/m (gggv's a_x are net of drag; TUMRT's small steering term F_y,f·δ in F_x is "
-             "left out): ρ(α) ← min(ρ, cap/sin α) for 0 < α < π and a_x,max ← min(a_x,max, cap). Caps: " +
+             "left out): ρ(α) ← min(ρ, cap/sin α) for 0 < α < π. gggv's own diamond fit (in the export) was shaped "
+             "by the uncapped traction side, so the capped set's diamond is fitted afresh (`pipeline.fit_diamond`: TUMRT's fitting "
+             "problem, max Σρ_d² at 200 angles with the diamond inside ρ, p ∈ [1, 2], solved by a grid "
+             "search over p and |a_x,min| with a_y,max and a_x,max in closed form; TUMRT's own "
+             "gen_diamond_representation.py, tried on the capped set, returned a_x,max ≈ 0 at v = 60 m/s, a local "
+             "optimum of its IPOPT start point, so it is used only for TUMRT's set). Caps: " +
              ", ".join(f"{v:g} m/s: {c:.2f} m/s²" for v, c in zip(ours.V, caps)) + ".\n")
 
     # line inside our envelope

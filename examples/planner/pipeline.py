@@ -133,8 +133,8 @@ def power_cap(v, veh):
 
 def apply_power_cap(src, dst, veh):
     """Copies the exported velocity-frame set and intersects every slice with a_x ≤ cap(v):
-    ρ(α) ← min(ρ(α), cap / sin α) for 0 < α < π, and the diamond's a_x,max ← min(a_x,max, cap)
-    (the diamond stays inside the capped ρ; its other three numbers are kept)."""
+    ρ(α) ← min(ρ(α), cap / sin α) for 0 < α < π (and a_x,max ← min(a_x,max, cap); the pipeline
+    then fits the capped set's diamond afresh with TUMRT's script, see refit_diamond)."""
     os.makedirs(dst, exist_ok=True)
     for f in os.listdir(src):
         shutil.copy(os.path.join(src, f), dst)
@@ -171,6 +171,58 @@ def tumrt_diagram(copy, cfg, out):
     env = tumrt_env(cfg)
     gd = os.path.join(copy, "gg_diagram_generation")
     sh([sys.executable, "gen_gg_diagrams.py"], os.path.join(out, "logs", "tumrt-gen_gg_diagrams.log"), cwd=gd, env=env)
+
+
+def fit_diamond(alpha_list, rho, cap):
+    """The diamond (p, a_x,min, a_x,max, a_y,max) of one slice: the planner's problem as
+    TUMRT's gen_diamond_representation.py states it (maximise Σ ρ_d(α_j)² over the 200 angles
+    α_j = linspace(−π/2, π/2, 200), ρ_d ≤ ρ at each, p ∈ [1, 2], a_x,max ≤ ρ(π/2)), here also
+    a_x,max ≤ cap. Solved by search: p on a grid of 41, |a_x,min| on a grid of 71 fractions of
+    ρ(−π/2); for each pair the largest a_y,max and then the largest a_x,max that keep the diamond
+    inside ρ follow in closed form from ρ_tire(α) = ((|sin α|/A)^p + (cos α/Y)^p)^(−1/p)."""
+    al = np.linspace(-np.pi / 2, np.pi / 2, 200)
+    r = np.interp(al, alpha_list, rho) * (1.0 - 1e-9)
+    s, c = np.abs(np.sin(al)), np.cos(al)
+    c[0] = c[-1] = 0.0
+    neg, pos = al <= 0.0, al > 0.0
+    a_hi = r[0]
+    x_hi = min(cap, r[-1])
+    best = (-1.0, 1.0, 0.0, 0.0, 0.0)
+    if a_hi <= 0 or r[len(r) // 2] <= 0:
+        return 1.0, 0.0, 0.0, 0.0
+    for p in np.linspace(1.0, 2.0, 41):
+        for A in a_hi * np.linspace(0.3, 1.0, 71):
+            rhs = r[neg] ** -p - (s[neg] / A) ** p
+            m = rhs > 0
+            Y = np.min(c[neg][m] / rhs[m] ** (1.0 / p)) if np.any(m) else np.inf
+            Y = min(Y, r[np.argmin(np.abs(al))])
+            if Y <= 0:
+                continue
+            with np.errstate(divide="ignore"):
+                rt = ((s / A) ** p + (c / Y) ** p) ** (-1.0 / p)
+            out = pos & (rt > r)
+            X = min(x_hi, float(np.min(r[out] * s[out]))) if np.any(out) else x_hi
+            X = max(X, 0.0)
+            rd = np.where(pos, np.minimum(rt, X / np.maximum(s, 1e-300)), rt)
+            f = float(np.sum(rd ** 2))
+            if f > best[0]:
+                best = (f, p, A, X, Y)
+    _, p, A, X, Y = best
+    return p, -A, X, Y
+
+
+def refit_diamonds(d, caps):
+    """Fits the diamond of every slice of the (power-capped) set in d, overwriting its four
+    diamond files."""
+    alpha = np.load(os.path.join(d, "alpha_list.npy"))
+    rho = np.load(os.path.join(d, "rho.npy"))
+    nv, ng = rho.shape[:2]
+    res = np.zeros((4, nv, ng))
+    for i in range(nv):
+        for j in range(ng):
+            res[:, i, j] = fit_diamond(alpha, rho[i, j], caps[i])
+    for k, name in enumerate(["gg_exponent", "ax_min", "ax_max", "ay_max"]):
+        np.save(os.path.join(d, f"{name}.npy"), res[k])
 
 
 def tumrt_diamond(copy, cfg, out):
@@ -423,13 +475,18 @@ def main():
     ours_raw = os.path.join(sweep_dir, "tumrt", "velocity_frame")
     ours = os.path.join(out, "diagrams", "gggv", "velocity_frame")
     caps = apply_power_cap(ours_raw, ours, veh)
+    # gggv's own diamond was fitted to the uncapped set (its traction side shaped it); the capped
+    # set's diamond is fitted again (fit_diamond)
+    steps.run("diamond fit of the power-capped gggv set", refit_diamonds, ours, caps)
 
     diagrams = {"gggv": ours}
     if cfg["tumrt_diagram"]:
         steps.run("TUMRT gen_gg_diagrams.py", tumrt_diagram, copy, cfg, out)
         diagrams["tumrt"] = steps.run("TUMRT gen_diamond_representation.py", tumrt_diamond, copy, cfg, out)
     if not args.quick:
-        diagrams["gggv-nopower"] = ours_raw
+        nop = os.path.join(out, "diagrams", "gggv-nopower", "velocity_frame")
+        shutil.copytree(ours_raw, nop, dirs_exist_ok=True)
+        diagrams["gggv-nopower"] = nop  # the export as written, with gggv's own diamond fit
 
     track_csv = {}
     for t in tracks:
