@@ -53,7 +53,10 @@ def analyse(cfg, out, copy, veh, caps, diagrams, lines, tracks, track_csv, sweep
     # -- lines against the envelopes ------------------------------------------------------
     L = {}
     track_info = {}
+    failed_lines = {k: v for k, v in lines.items() if not v.get("csv")}
     for (d, t), res in lines.items():
+        if not res.get("csv"):
+            continue
         tr, df, smp = M.line_samples(copy, track_csv[t], res["csv"], veh["h"])
         rat = {k: M.ratios(smp, D[k]) for k in D if k != "gggv-nopower"}
         L[(d, t)] = dict(res=res, df=df, smp=smp, rat=rat)
@@ -81,10 +84,14 @@ def analyse(cfg, out, copy, veh, caps, diagrams, lines, tracks, track_csv, sweep
     with open(os.path.join(out, "laptimes.csv"), "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(["diagram", "track", "lap_time_s", "max_envelope_ratio"])
-        for (d, t), x in L.items():
+        for (d, t), res in lines.items():
             if d not in ("gggv", "tumrt"):
                 continue
-            w.writerow([d, t, f"{x['res']['lap']:.4f}", f"{np.max(x['rat']['gggv'][:, 0]):.4f}"])
+            if (d, t) in L:
+                x = L[(d, t)]
+                w.writerow([d, t, f"{x['res']['lap']:.4f}", f"{np.max(x['rat']['gggv'][:, 0]):.4f}"])
+            else:
+                w.writerow([d, t, "nan", "nan"])
 
     # -- envelope comparison -------------------------------------------------------------
     comp = []
@@ -153,6 +160,8 @@ def analyse(cfg, out, copy, veh, caps, diagrams, lines, tracks, track_csv, sweep
     #    so the envelope at the sample's own (v, g̃) is the unit circle
     for t in tracks:
         dl = [d for d in ("gggv", "tumrt") if (d, t) in L]
+        if not dl:
+            continue
         env_names = [k for k in ("gggv", "tumrt") if k in D]
         fig, axs = plt.subplots(len(dl), len(env_names) + 1, figsize=(4.2 * (len(env_names) + 1), 4.0 * len(dl)), squeeze=False)
         for a_, d in enumerate(dl):
@@ -162,13 +171,14 @@ def analyse(cfg, out, copy, veh, caps, diagrams, lines, tracks, track_csv, sweep
             for b_, k in enumerate(env_names):
                 ax = axs[a_][b_]
                 r = x["rat"][k][:, 0]
-                sc = ax.scatter(r * np.cos(al), r * np.sin(al), c=smp[:, 1], s=5, cmap="viridis")
+                sc = ax.scatter(r * np.cos(al), r * np.sin(al), c=smp[:, 1], s=5, cmap="viridis",
+                                vmin=0.0, vmax=float(ours.gg.V_max))
                 th = np.linspace(0, 2 * np.pi, 361)
                 ax.plot(np.cos(th), np.sin(th), "k-", lw=0.8)
                 ax.set_aspect("equal")
                 ax.set_xlim(-1.25, 1.25)
                 ax.set_ylim(-1.25, 1.25)
-                ax.set_title(f"line on {d}'s diagram / {k}'s envelope ρ (max {np.max(r):.3f})", fontsize=8)
+                ax.set_title(f"line on {d} / {k} ρ (max {np.max(r):.3f})", fontsize=8)
                 ax.set_xlabel("ã_y / ρ(v, g̃, α)")
                 ax.set_ylabel("ã_x / ρ(v, g̃, α)")
                 plt.colorbar(sc, ax=ax, label="v [m/s]")
@@ -190,6 +200,8 @@ def analyse(cfg, out, copy, veh, caps, diagrams, lines, tracks, track_csv, sweep
     # 3. where the lines differ
     for t in tracks:
         dl = [d for d in ("gggv", "tumrt") if (d, t) in L]
+        if not dl:
+            continue
         tr = track_info[t]["tr"]
         fig = plt.figure(figsize=(12, 7))
         axm = fig.add_subplot(1, 2, 1)
@@ -228,6 +240,9 @@ def analyse(cfg, out, copy, veh, caps, diagrams, lines, tracks, track_csv, sweep
     # -- quick checks --------------------------------------------------------------------
     fails = []
     for t in tracks:
+        if ("gggv", t) not in L:
+            fails.append(f"planner on gggv's diagram ({t}) gave no line: {lines[('gggv', t)]['exit']}")
+            continue
         x = L[("gggv", t)]
         lap = x["res"]["lap"]
         lr = lap_range[t]
@@ -251,7 +266,7 @@ def fmt(x, n=3):
     return f"{x:.{n}f}"
 
 
-def write_report(cfg, out, veh, caps, D, ours, rows, status_count, failed, L, track_info, lap_range, comp,
+def write_report(cfg, out, veh, caps, D, ours, rows, status_count, failed, L, failed_lines, track_info, lap_range, comp,
                  figs, fails, steps, versions, fixes, sweep_cmd, sweep_summary, t_start, t_analysis,
                  quick_ratio_bound, M, tracks, **_):
     import time
@@ -266,12 +281,16 @@ def write_report(cfg, out, veh, caps, D, ours, rows, status_count, failed, L, tr
     for (d, t), x in L.items():
         o.append(f"| {d} | {t} | {x['res']['lap']:.3f} | {x['res']['exit']} | {x['res']['iterations']} | "
                  f"{np.max(x['rat']['gggv'][:, 0]):.4f} | {np.max(x['rat'][d if d in x['rat'] else 'gggv'][:, 1]):.4f} |")
+    for (d, t), res in failed_lines.items():
+        o.append(f"| {d} | {t} | — | {res['exit']} | — | — | — |")
     o.append("")
     o.append("`gggv` is our sweep's export with the AV21's power limit applied (below); `gggv-nopower` (full run "
              "only, not in laptimes.csv) is the export as gggv wrote it (no power limit, gggv's own diamond fit), to show what the power limit is worth; "
              "`tumrt` is TUMRT's own diagram (gen_gg_diagrams.py) of the same car on the same grid. All lines use "
              "TUMRT's racing-line settings unchanged (diamond mode, gg_margin 0, its IPOPT options, its neglect flags).\n")
     for t in tracks:
+        if t not in track_info:
+            continue
         ti, lr = track_info[t], lap_range[t]
         o.append(f"**Physical lap-time range ({t})**: track length L = {ti['length']:.1f} m (reference line), "
                  f"{ti['n']} points {ti['ds']:.3f} m apart, half-width at most w = {ti['wmax']:.2f} m, largest curvature "
@@ -312,9 +331,8 @@ def write_report(cfg, out, veh, caps, D, ours, rows, status_count, failed, L, tr
              "left out): ρ(α) ← min(ρ, cap/sin α) for 0 < α < π. gggv's own diamond fit (in the export) was shaped "
              "by the uncapped traction side, so the capped set's diamond is fitted afresh (`pipeline.fit_diamond`: TUMRT's fitting "
              "problem, max Σρ_d² at 200 angles with the diamond inside ρ, p ∈ [1, 2], solved by a grid "
-             "search over p and |a_x,min| with a_y,max and a_x,max in closed form; TUMRT's own "
-             "gen_diamond_representation.py, tried on the capped set, returned a_x,max ≈ 0 at v = 60 m/s, a local "
-             "optimum of its IPOPT start point, so it is used only for TUMRT's set). Caps: " +
+             "search over p and |a_x,min| with a_y,max and a_x,max in closed form; see the README for why not "
+             "TUMRT's script). Caps: " +
              ", ".join(f"{v:g} m/s: {c:.2f} m/s²" for v, c in zip(ours.V, caps)) + ".\n")
 
     # line inside our envelope

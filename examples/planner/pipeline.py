@@ -81,16 +81,36 @@ def lin(t):
 
 
 class Steps:
-    def __init__(self):
+    """Runs and times the steps. Each finished step is recorded in OUT_DIR/logs/steps.json (its
+    wall time and result); with PLANNER_RESUME=1 a step recorded there is not run again (its
+    recorded time and result are used), so an interrupted run can be finished."""
+
+    def __init__(self, out, resume):
         self.rows = []
+        self.path = os.path.join(out, "logs", "steps.json")
+        self.done = {}
+        if resume and os.path.exists(self.path):
+            self.done = json.load(open(self.path))
+        self.record = dict(self.done)
 
     def run(self, name, fn, *a, **k):
+        if name in self.done:
+            dt, r = self.done[name]["seconds"], self.done[name]["result"]
+            self.rows.append((name + " (recorded)", dt))
+            print(f"[planner] {name}: {dt:.1f} s (recorded, not run again)", flush=True)
+            return r
         print(f"[planner] {name} ...", flush=True)
         t0 = time.time()
         r = fn(*a, **k)
         dt = time.time() - t0
         self.rows.append((name, dt))
         print(f"[planner] {name}: {dt:.1f} s", flush=True)
+        try:
+            self.record[name] = {"seconds": dt, "result": r}
+            with open(self.path, "w") as f:
+                json.dump(self.record, f, indent=1)
+        except TypeError:
+            self.record.pop(name, None)
         return r
 
 
@@ -288,8 +308,23 @@ def racing_line(copy, gg_dir, track_csv, out, tag):
     os.makedirs(os.path.dirname(csv_out), exist_ok=True)
     env = dict(os.environ)
     env["MPLBACKEND"] = "Agg"
-    sh([sys.executable, os.path.join(HERE, "racing_line.py"), copy, gg_dir, track_csv, csv_out, "diamond"], log, env=env)
+    timeout = float(os.environ.get("PLANNER_RL_TIMEOUT_S", "1800"))
+    with open(log, "w") as f:
+        try:
+            p = subprocess.run([sys.executable, os.path.join(HERE, "racing_line.py"), copy, gg_dir, track_csv,
+                                csv_out, "diamond"], env=env, stdout=f, stderr=subprocess.STDOUT, timeout=timeout)
+            rc = p.returncode
+        except subprocess.TimeoutExpired:
+            rc = None
     text = open(log).read()
+    if rc != 0:
+        it = re.findall(r"^\s*(\d+)\s+(\S+)\s+\S+\s+\S+\s+\S+\s+\S+\s+-\s+\S+\s+\S+", text, re.M)
+        last = f"; last IPOPT iteration {it[-1][0]}, objective {it[-1][1]}" if it else ""
+        why = f"stopped after the {timeout:g} s limit (PLANNER_RL_TIMEOUT_S){last}" if rc is None else \
+            f"racing_line.py exited with {rc}{last}"
+        if os.path.exists(csv_out):
+            os.remove(csv_out)
+        return dict(csv=None, log=log, exit=why, lap=float("nan"), converged=False, iterations=None)
     m = re.search(r"EXIT: (.*)", text)
     exit_msg = m.group(1).strip() if m else "no IPOPT EXIT line"
     m = re.search(r"GGGV_LAPTIME (\S+)", text)
@@ -456,7 +491,7 @@ def main():
     out = os.path.abspath(args.out_dir)
     tumrt_dir = os.path.abspath(args.tumrt_dir)
     os.makedirs(os.path.join(out, "logs"), exist_ok=True)
-    steps = Steps()
+    steps = Steps(out, os.environ.get("PLANNER_RESUME") == "1")
     t_start = time.time()
     setup = os.path.join(out, "logs", "setup-times.json")
     if os.path.exists(setup):
@@ -468,6 +503,7 @@ def main():
 
     copy = os.path.join(out, "tumrt-copy")
     fixes = steps.run("copy TUMRT and patch the copy", tumrt_copy.copy_and_patch, tumrt_dir, copy)
+    fixes = [tuple(f) for f in fixes]
     import yaml
     veh = yaml.safe_load(open(os.path.join(copy, "data", "vehicle_params", "params_dallaraAV21.yml")))["vehicle_params"]
 
