@@ -58,7 +58,7 @@ def analyse(cfg, out, copy, veh, caps, diagrams, lines, tracks, track_csv, sweep
         if not res.get("csv"):
             continue
         tr, df, smp = M.line_samples(copy, track_csv[t], res["csv"], veh["h"])
-        rat = {k: M.ratios(smp, D[k]) for k in D if k != "gggv-nopower"}
+        rat = {k: M.ratios(smp, D[k]) for k in D}
         L[(d, t)] = dict(res=res, df=df, smp=smp, rat=rat)
         if t not in track_info:
             length = float(tr.s[-1])
@@ -271,7 +271,7 @@ def write_report(cfg, out, veh, caps, D, ours, rows, status_count, failed, L, fa
                  quick_ratio_bound, M, tracks, **_):
     import time
     steps_rows = list(steps.rows) + [("analysis, figures, report", time.time() - t_analysis)]
-    total = time.time() - t_start
+    total = sum(s for _, s in steps_rows)
     o = []
     o.append(f"# From diagram to lap: the AV21 in TUMRT's global racing-line planner ({cfg['name']} run)\n")
     o.append("Written by `examples/planner/run`; every number below is computed by it from the files in this folder.\n")
@@ -305,7 +305,7 @@ def write_report(cfg, out, veh, caps, D, ours, rows, status_count, failed, L, fa
     o.append("|---|---|")
     for n, s in steps_rows:
         o.append(f"| {n} | {s:.1f} |")
-    o.append(f"| **total** | {total:.1f} |")
+    o.append(f"| **total** (sum of the steps) | {total:.1f} |")
     o.append(f"\n{versions.get('cores')} cores, shared with other work; heavy steps run one at a time.\n")
 
     o.append("## Grid and our sweep\n")

@@ -510,10 +510,13 @@ def main():
     sweep_dir, sweep_cmd, sweep_summary = steps.run("gggv sweep + export tumrt", our_sweep, args.gggv, cfg, out)
     ours_raw = os.path.join(sweep_dir, "tumrt", "velocity_frame")
     ours = os.path.join(out, "diagrams", "gggv", "velocity_frame")
-    caps = apply_power_cap(ours_raw, ours, veh)
     # gggv's own diamond was fitted to the uncapped set (its traction side shaped it); the capped
     # set's diamond is fitted again (fit_diamond)
-    steps.run("diamond fit of the power-capped gggv set", refit_diamonds, ours, caps)
+    def cap_and_fit():
+        c = apply_power_cap(ours_raw, ours, veh)
+        refit_diamonds(ours, c)
+        return [float(x) for x in c]
+    caps = np.array(steps.run("power cap and diamond fit of the gggv set", cap_and_fit))
 
     diagrams = {"gggv": ours}
     if cfg["tumrt_diagram"]:
