@@ -399,20 +399,6 @@ mod tests {
         }
     }
 
-    /// The keys of a `{ key: …, }` object literal `name` in a JS file (one key a line).
-    fn js_keys(js: &str, name: &str) -> Vec<String> {
-        let start = js
-            .find(&format!("export const {name} = {{"))
-            .unwrap_or_else(|| panic!("no {name} in charts.js"));
-        let body = &js[start..];
-        let body = &body[..body.find("\n};").unwrap()];
-        body.lines()
-            .skip(1)
-            .filter_map(|l| l.strip_prefix("  ")?.split_once(':'))
-            .map(|(k, _)| k.trim().to_string())
-            .collect()
-    }
-
     /// The page's texts are the core's: every phase explained by [`phase_words`] (under the
     /// names of [`phase_names`]), no stop reason or phase text of its own, and the page reads
     /// no record by a number.
