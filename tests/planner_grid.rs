@@ -124,24 +124,6 @@ fn high_speed_high_load_braking_is_right() {
     corner(90.0, 34.3, -10.0);
 }
 
-/// Near its critical speed under braking (ocd-mf-simple at v = 90, g̃ = 9.8) the car's
-/// straight-running gain is large: the default 0.001 rad gain-test step takes a_y from 0 to
-/// 14 m/s² in 3 s and the car is no longer calm. The gain test then retries with a smaller
-/// step from the settled state, instead of settling and restarting the same test until the
-/// 300 s time limit (what it did before). On the braking side of a slice the limit falls as
-/// the braking grows (the tires' combined-slip circle): the limit at a_x = −16 lies below
-/// the one at −14, and above 0.
-#[test]
-fn a_gain_test_the_car_leaves_calm_under_is_retried_with_a_smaller_step() {
-    let setup = Setup::from_text("{}", "test", Some("ocd-mf-simple"), None).unwrap();
-    let run = |ax: f64| sweep::run_single(&setup, &target(90.0, 9.8, ax)).unwrap().0;
-    let (at16, at14) = (run(-16.0), run(-14.0));
-    assert_eq!(at16.status, Status::Oversteer, "{at16:?}");
-    assert!(at16.simulated_s < 250.0, "{}", at16.simulated_s);
-    let (a16, a14) = (at16.ay_corr_mps2.unwrap(), at14.ay_corr_mps2.unwrap());
-    assert!(0.0 < a16 && a16 < a14, "a_x −16: {a16}, a_x −14: {a14}");
-}
-
 /// The largest real part of the eigenvalues of the model's continuous equations at its
 /// state, positions and yaw angle left out (they feed nothing back).
 fn growth_rate(m: &OcdModel) -> (f64, f64) {

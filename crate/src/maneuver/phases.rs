@@ -113,12 +113,6 @@ const TORQUE_MEAN_S: f64 = 0.5;
 /// to `RETRY_STEPS` retries.
 const STEP_RETRY_SHARE: f64 = 0.1;
 const RETRY_STEPS: u32 = 1;
-/// A gain test the car leaves calm under a second time (its response to the step is not
-/// small: near its critical speed a car's straight-running gain is large, e.g. ocd-mf-simple
-/// at v = 90, a_x = −16, where 0.001 rad takes a_y from 0 to 14 m/s² in 3 s) is retried with
-/// a step `STEP_RETRY_SHARE` of it from the settled state, up to this many times; before,
-/// such a run settled and restarted the same test until its time limit.
-const RESTART_STEPS: u32 = 2;
 
 /// How the run's phases ended (built once per run, so its size does not matter).
 #[allow(clippy::large_enum_variant)]
@@ -206,10 +200,6 @@ pub(super) struct Sequence<'a, M> {
     /// The gain test's step [rad] and how often it was made smaller.
     step: f64,
     step_retries: u32,
-    /// How often the gain test restarted because the car was no longer calm, and how often
-    /// its step was made smaller for that.
-    gain_restarts: u32,
-    restart_retries: u32,
     /// The settled plant the gain test started from.
     gain_start: Option<Saved<M>>,
     n_mean: u64,
@@ -229,8 +219,6 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
             retried: false,
             step: s.gain_test.delta_rad,
             step_retries: 0,
-            gain_restarts: 0,
-            restart_retries: 0,
             gain_start: None,
             n_mean,
         }
@@ -386,18 +374,6 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
         match g.sample(Signals::of(o), s, &n) {
             GainStep::Steer(d) => Some(Control::Steer(d)),
             GainStep::Restart => {
-                self.gain_restarts += 1;
-                if self.gain_restarts >= 2 && self.restart_retries < RESTART_STEPS {
-                    if let Some(saved) = self.gain_start.take() {
-                        // Left calm a second time: a smaller step from the settled state.
-                        self.restart_retries += 1;
-                        self.gain_restarts = 0;
-                        self.step *= STEP_RETRY_SHARE;
-                        *plant = Plant::resume(&saved, plant.c);
-                        self.stage = Stage::Settle { since: plant.steps };
-                        return Some(Control::Again);
-                    }
-                }
                 self.stage = Stage::Settle { since: o.i };
                 Some(Control::Steer(0.0))
             }
