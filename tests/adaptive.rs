@@ -248,10 +248,12 @@ fn mf52_adaptive_ends_match_a_dense_grid() {
             ax.fold(f64::NEG_INFINITY, f64::max)
         }
     };
-    // The braking end is where a braked inner wheel starts to lock (`brake_limit`) or no held
-    // δ is steady; before the wheels were watched a locked front-left wheel gave a false
-    // "understeer peak" at a_y cosβ 2.8 m/s² down to −16.4 m/s².
-    let lo_d = dense_end(Range::new(-16.0, -14.0, 201), true);
+    // The braking end is where no held δ is steady any more (a_y cosβ ≈ 1 m/s² at −16.0,
+    // `no_steady_state` from −16.1, `straight_unstable` from −16.5); before the wheels were
+    // watched a locked front-left wheel gave a false "understeer peak" at a_y cosβ 2.8 m/s²
+    // down to −16.4 m/s², and before the gain test retried smaller steps the car spiralled
+    // out under its 0.001 rad step from −15.94 on.
+    let lo_d = dense_end(Range::new(-16.5, -15.5, 101), true);
     let hi_d = dense_end(Range::new(8.0, 9.5, 151), false);
     eprintln!(
         "MF52 ends: adaptive {lo_a} .. {hi_a} ({} runs), dense {lo_d} .. {hi_d}",

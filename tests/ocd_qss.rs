@@ -101,9 +101,9 @@ fn mf52_sweep_is_deterministic_and_closed() {
         ranges.push(row[last].target.ax_mps2 - row[first].target.ax_mps2);
     }
     // Downforce widens the range with speed; on this 4 m/s² grid both speeds now end at
-    // −13 .. 7 (at 50 m/s, a_x = −17 the inner front wheel locks during the gain test:
-    // `brake_limit`; the "understeer peak" once reported there was the car sliding on that
-    // locked wheel).
+    // −13 .. 7 (at 50 m/s, a_x = −17 straight running itself is unstable, +0.21 1/s:
+    // `straight_unstable`, see `tests/planner_grid.rs`; the "understeer peak" once reported
+    // there was the car spiralling out, and later its locking inner front wheel was named).
     assert!(
         ranges[1] >= ranges[0],
         "feasible a_x range at 30 m/s {} vs 50 m/s {}",

@@ -18,7 +18,7 @@
 use gggv::maneuver::{held_steering, HeldSpec, Status, StopReason, Target};
 use gggv::model::ocd::{state, OcdModel};
 use gggv::model::{InitialState, Inputs, VehicleModel};
-use gggv::setup::Setup;
+use gggv::setup::{Range, Setup};
 use gggv::sweep;
 use nalgebra::DMatrix;
 
@@ -241,4 +241,108 @@ fn limits_do_not_depend_on_the_step() {
             assert!(d.abs() <= 0.003, "{x} {y}");
         }
     }
+}
+
+/// The model settled in straight running at `v`, g̃ `gz` and a_x `ax` [m/s², reached over
+/// 20 s from 0] by a PI speed loop with the known force fed forward (0.5 ms; no part of
+/// gggv's driver), torque split as `setup`'s drive splits it.
+fn straight_running(setup: &Setup, name: &str, v: f64, gz: f64, ax: f64) -> OcdModel {
+    let mut m = OcdModel::builtin(name).unwrap();
+    let radii = m.rolling_radii_m();
+    m.reset(&InitialState {
+        v_x_mps: v,
+        wheel_speed_radps: [v / radii.0, v / radii.0, v / radii.1, v / radii.1],
+    });
+    let mass = m.mass_kg();
+    let dt = 0.0005;
+    let (mut integral, mut time) = (0.0f64, 0.0f64);
+    while time < 30.0 {
+        let a = ax * (time / 20.0).min(1.0);
+        let g = 9.81 + (gz - 9.81) * (time / 3.0).min(1.0);
+        let o = m.outputs();
+        let e = v - (o.v_x_mps * o.v_x_mps + o.v_y_mps * o.v_y_mps).sqrt();
+        integral += e * dt;
+        let force = mass * a + mass * (2.0 * e + 0.5 * integral);
+        m.set_inputs(&Inputs {
+            steering_rad: 0.0,
+            wheel_torque_nm: setup
+                .drive
+                .split(setup.drive.torque_for_force(force, radii)),
+            ext_force_x_n: -mass * a,
+            ext_force_z_n: -mass * (g - 9.81),
+        });
+        m.step(dt);
+        time += dt;
+    }
+    m
+}
+
+/// Braking past the critical speed: ocd-mf-simple at v = 90 m/s, g̃ = 4.9 m/s² (a crest),
+/// a_x = −14, and ocd-mf52 at v = 50, g̃ = 9.81, a_x = −17 (on the default 24-run grid):
+/// straight running itself is unstable (the forward load transfer makes the car oversteer
+/// past its critical speed), so no turn grows from it. gggv says so within seconds (before:
+/// the gain test's step left calm, the car settled again and the same step repeated to the
+/// time limit, or the car spiralled out and its locking or spinning wheels were named).
+/// Checked on the model's own equations: the Jacobian of its continuous right-hand side in
+/// that straight running (fixed inputs, no gggv code) has a real eigenvalue with a positive
+/// real part (+0.76 and +0.21 1/s), the divergence the gain test saw (at the first point
+/// a_y grows as e^(1.0 t) after steps of 1e-4 and 1e-5 rad alike); at a_x = −10 and −13,
+/// where gggv finds a limit, every eigenvalue has a negative real part.
+#[test]
+fn straight_running_past_the_critical_speed_is_unstable_and_said_so() {
+    for (name, v, gz, ax, unstable) in [
+        ("ocd-mf-simple", 90.0, 4.9, -14.0, true),
+        ("ocd-mf-simple", 90.0, 4.9, -10.0, false),
+        ("ocd-mf52", 50.0, 9.81, -17.0, true),
+        ("ocd-mf52", 50.0, 9.81, -13.0, false),
+    ] {
+        let setup = Setup::from_text("{}", "test", Some(name), None).unwrap();
+        let (r, _) = sweep::run_single(&setup, &target(v, gz, ax)).unwrap();
+        let (re, im) = growth_rate(&straight_running(&setup, name, v, gz, ax));
+        eprintln!(
+            "{name} v {v}, g̃ {gz}, a_x {ax}: {:?} {:?} ({} steps); largest real part {re:.4} 1/s (imaginary {im:.4})",
+            r.status, r.stop_reason, r.steps
+        );
+        if unstable {
+            assert_eq!(
+                (r.status, r.stop_reason),
+                (Status::Infeasible, StopReason::StraightUnstable),
+                "{r:?}"
+            );
+            assert!(r.steps < 20_000, "ended early: {} steps", r.steps);
+            assert!(re > 0.1 && im == 0.0, "{re} {im}");
+        } else {
+            assert!(r.status.is_feasible(), "{r:?}");
+            assert!(re < 0.0, "{re} {im}");
+        }
+    }
+}
+
+/// A stable branch detached from the one that grows from straight running: ocd-mf-simple at
+/// v = 80 m/s, g̃ = 24.5 m/s², a_x = −28. The search follows the branch from straight
+/// running to its fold at a_y cosβ ≈ 4.5 m/s², and `gggv verify` agrees (the largest steady
+/// δ holds for 60 s, the smallest δ the car left does not). Held at 2 and 5 times that δ,
+/// raised in 4 s, the car settles on a second branch with five times the grip: the car holds
+/// it, but only when steered into it quickly, across the δ where it leaves the first branch.
+/// `gggv verify --detached` reports it and still agrees with the limit.
+#[test]
+fn a_detached_stable_branch_is_found_and_named() {
+    let mut setup = Setup::from_text("{}", "test", Some("ocd-mf-simple"), None).unwrap();
+    setup.grid.v = Range::single(80.0);
+    setup.grid.gz = Range::single(24.5);
+    setup.grid.ax = Range::single(-28.0);
+    setup.grid.insert_zero_ax = false;
+    let result = sweep::run_setup(&setup, &sweep::Hooks::default()).unwrap();
+    let r = &result.runs[0];
+    assert!(r.status.is_feasible(), "{r:?}");
+    let limit = r.ay_vf_mps2.unwrap();
+    let checks = gggv::verify::verify(&result, &HeldSpec::default(), true, &|_, _| {}).unwrap();
+    let c = &checks[0];
+    let d = c.detached.expect("a detached branch");
+    eprintln!("limit {limit:.4}, verify: {}; detached {d:?}", c.verdict);
+    assert!(c.agrees, "{}", c.verdict);
+    assert!(limit > 3.0 && limit < 6.0, "{limit}");
+    assert!(d.ay_vf_mps2 > 4.0 * limit, "{d:?}");
+    let [front, rear] = d.alpha_rad.expect("slip angles");
+    assert!(front > 0.0 && rear > 0.0, "{front} {rear}");
 }

@@ -20,6 +20,15 @@
 //! - a limit from the ramp (an understeer peak): a held scan at 0.9, 1 and 1.1 times the
 //!   limit's δ; the largest steady a_y cosβ of the scan must be within [`AY_SHARE`] of the
 //!   reported one.
+//!
+//! With `detached` (`gggv verify --detached`) a limit from the stability search is also held
+//! at [`DETACHED_SCAN`] times its largest steady δ, raised in 4 s from straight running (not
+//! at the ramp's rate: steering slowly there leaves the branch at its fold). A steady state
+//! there with more than [`AY_SHARE`] above the reported a_y cosβ lies on a stable branch
+//! detached from the one that grows from straight running (e.g. under heavy braking the
+//! front tires beyond their peak, an understeering state): the car holds it, but only when
+//! steered into it quickly. It is reported beside the check and does not make it disagree:
+//! the limit is that of the branch connected to straight running.
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -33,6 +42,9 @@ pub const AY_SHARE: f64 = 0.01;
 
 /// The scan around a ramp's peak, in multiples of its δ.
 const PEAK_SCAN: [f64; 3] = [0.9, 1.0, 1.1];
+
+/// The holds that look for a detached stable branch, in multiples of the largest steady δ.
+pub const DETACHED_SCAN: [f64; 3] = [2.0, 5.0, 10.0];
 
 /// One held test a run's check needs: which run, which δ, in which role.
 #[derive(Clone, Copy, Debug)]
@@ -51,6 +63,20 @@ enum Role {
     NotSteady,
     /// A point of the scan around a ramp's peak.
     Scan,
+    /// A hold far above the fold, raised in 4 s: a detached stable branch?
+    Detached,
+}
+
+/// A stable branch above the limit that the car reaches only when steered quickly.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Detached {
+    /// The smallest and the largest of the scan's δ that held it [rad].
+    pub delta_rad: [f64; 2],
+    /// Its largest steady a_y cosβ [m/s²].
+    pub ay_vf_mps2: f64,
+    /// The mean front and rear slip angles in that state [rad], where the model reports
+    /// them.
+    pub alpha_rad: Option<[f64; 2]>,
 }
 
 /// The check of one run.
@@ -70,10 +96,14 @@ pub struct RunCheck {
     pub difference: Option<f64>,
     /// The held tests, in the order of the check.
     pub holds: Vec<Held>,
+    /// A detached stable branch with more grip than the limit, if `detached` looked for one
+    /// and found it.
+    pub detached: Option<Detached>,
 }
 
-/// The held tests of run `run`, or none for a run that is not feasible.
-fn tasks(run: usize, r: &RunResult) -> Vec<Task> {
+/// The held tests of run `run`, or none for a run that is not feasible; with `detached`,
+/// the scan for a detached branch too.
+fn tasks(run: usize, r: &RunResult, detached: bool) -> Vec<Task> {
     let Some(limit) = r.limit.as_ref().filter(|_| r.status.is_feasible()) else {
         return Vec::new();
     };
@@ -84,6 +114,11 @@ fn tasks(run: usize, r: &RunResult) -> Vec<Task> {
         ]
         .into_iter()
         .flatten()
+        .chain(
+            lo.filter(|_| detached)
+                .into_iter()
+                .flat_map(|d| DETACHED_SCAN.iter().map(move |k| (Role::Detached, k * d))),
+        )
         .map(|(role, delta_rad)| Task {
             run,
             role,
@@ -107,6 +142,7 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
     let mut problems = Vec::new();
     let mut steady_ay = None;
     let mut hi = None;
+    let mut detached: Option<Detached> = None;
     for (t, h) in done {
         match t.role {
             Role::Steady if !h.steady => problems.push(match h.stop {
@@ -126,6 +162,19 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
                 steady_ay = Some(steady_ay.map_or(h.ay_vf_mps2, |a: f64| a.max(h.ay_vf_mps2)));
             }
             Role::Scan => {}
+            Role::Detached if h.steady && h.ay_vf_mps2 > (1.0 + AY_SHARE) * reported => {
+                let d = detached.get_or_insert(Detached {
+                    delta_rad: [t.delta_rad; 2],
+                    ay_vf_mps2: h.ay_vf_mps2,
+                    alpha_rad: h.alpha_rad,
+                });
+                d.delta_rad = [d.delta_rad[0].min(t.delta_rad), d.delta_rad[1].max(t.delta_rad)];
+                if h.ay_vf_mps2 > d.ay_vf_mps2 {
+                    d.ay_vf_mps2 = h.ay_vf_mps2;
+                    d.alpha_rad = h.alpha_rad;
+                }
+            }
+            Role::Detached => {}
         }
     }
     // Above the largest steady δ the branch has ended: a steady hold there is another state
@@ -163,14 +212,17 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
         held_ay_vf_mps2: steady_ay,
         difference,
         holds: done.iter().map(|(_, h)| *h).collect(),
+        detached,
     }
 }
 
-/// Checks every feasible run of `result` on rayon's pool; `progress(done, total)` is called
-/// after each held test. Returns one check per feasible run, in run order.
+/// Checks every feasible run of `result` on rayon's pool, with `detached` also looking for
+/// a detached stable branch above each fold; `progress(done, total)` is called after each
+/// held test. Returns one check per feasible run, in run order.
 pub fn verify(
     result: &SweepResult,
     spec: &HeldSpec,
+    detached: bool,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<RunCheck>> {
     let model = PreparedModel::new(&result.setup)?;
@@ -178,7 +230,7 @@ pub fn verify(
         .runs
         .iter()
         .enumerate()
-        .flat_map(|(i, r)| tasks(i, r))
+        .flat_map(|(i, r)| tasks(i, r, detached))
         .collect();
     let total = all.len();
     let counter = std::sync::atomic::AtomicUsize::new(0);
@@ -186,7 +238,11 @@ pub fn verify(
         .par_iter()
         .map(|t| {
             let r = &result.runs[t.run];
-            let spec = spec.at_rate(t.delta_rad, r.delta_rate_radps);
+            // The detached scan steers quickly (4 s), the others at most at the ramp's rate.
+            let spec = match t.role {
+                Role::Detached => *spec,
+                _ => spec.at_rate(t.delta_rad, r.delta_rate_radps),
+            };
             let h = model.held(&result.setup, &r.target, &spec, t.delta_rad);
             let done = counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(done, total);
@@ -212,15 +268,18 @@ pub fn verify(
 pub fn to_csv(result: &SweepResult, checks: &[RunCheck]) -> String {
     use std::fmt::Write as _;
     let mut s = String::from(
-        "gz_mps2,mu,v_mps,ax_mps2,status,method,reported_ay_vf_mps2,held_ay_vf_mps2,difference,agrees,verdict\n",
+        "gz_mps2,mu,v_mps,ax_mps2,status,method,reported_ay_vf_mps2,held_ay_vf_mps2,difference,agrees,verdict,\
+         detached_delta_min_rad,detached_delta_max_rad,detached_ay_vf_mps2,detached_alpha_front_rad,detached_alpha_rear_rad\n",
     );
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
     for c in checks {
         let r = &result.runs[c.run];
         let method = r.limit.as_ref().map_or("", |l| l.method.as_str());
+        let d = c.detached.as_ref();
+        let alpha = d.and_then(|d| d.alpha_rad);
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},\"{}\"",
+            "{},{},{},{},{},{},{},{},{},{},\"{}\",{},{},{},{},{}",
             r.target.gz_mps2,
             r.target.mu,
             r.target.v_mps,
@@ -231,7 +290,12 @@ pub fn to_csv(result: &SweepResult, checks: &[RunCheck]) -> String {
             opt(c.held_ay_vf_mps2),
             opt(c.difference),
             c.agrees,
-            c.verdict.replace('"', "'")
+            c.verdict.replace('"', "'"),
+            opt(d.map(|d| d.delta_rad[0])),
+            opt(d.map(|d| d.delta_rad[1])),
+            opt(d.map(|d| d.ay_vf_mps2)),
+            opt(alpha.map(|a| a[0])),
+            opt(alpha.map(|a| a[1])),
         );
     }
     s

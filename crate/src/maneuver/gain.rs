@@ -21,7 +21,7 @@ pub(super) struct GainTest {
 pub(super) enum GainStep {
     /// Steer this δ and go on.
     Steer(f64),
-    /// The car is no longer calm: back to settling.
+    /// The car left calm under the step (v or a_x out of the gain test's tolerances).
     Restart,
     /// κ [m/s² per rad] was read on a steady (or, after the longest wait, a converging)
     /// response.
@@ -41,6 +41,11 @@ impl GainTest {
             ay: Trend::new(n_mean),
             beta: Trend::new(n_mean),
         }
+    }
+
+    /// How far a_y cosβ has moved from where the test began [m/s²].
+    pub fn response(&self, o: &Signals) -> f64 {
+        (o.ay_vf - self.ay_at_start).abs()
     }
 
     /// The step size of this test [rad].
@@ -75,23 +80,39 @@ impl GainTest {
             return GainStep::Measured(kappa);
         }
         // κ only sets the ramp rate: after the longest wait a response that still converges
-        // (it did not run away) gives it as it is.
+        // gives it as it is; one that still grows faster and faster (straight running
+        // unstable, or a step past the fold) did not hold the step.
         if k >= n.read + n.hold_max {
+            if s.gain_test.steady_ay_rate_mps3 > 0.0 && self.accelerates() {
+                return GainStep::Diverges;
+            }
             return GainStep::Measured(kappa);
         }
         GainStep::Steer(self.step * ((k + 1).min(n.rise) as f64 / n.rise as f64))
     }
 
+    /// a_y cosβ's last two block changes have the same sign and the later one is larger: the
+    /// response moves away faster and faster.
+    fn accelerates(&self) -> bool {
+        let (d1, d2) = self.ay.changes();
+        self.ay.ready() && d1 * d2 > 0.0 && d2.abs() > d1.abs()
+    }
+
     /// The response is steady: a_y cosβ's rate over the moving-mean window below
     /// `gain_test.steady_ay_rate_mps3`, and over each of the last two whole windows too, β's
     /// below `gain_test.steady_beta_rate_radps` over both, and the yaw error (against the
-    /// kinematic steady yaw rate) below `search.clean_peak_yaw_err_radps`.
+    /// kinematic steady yaw rate) below `search.clean_peak_yaw_err_radps`. The rates scale
+    /// with the step against `gain_test.delta_rad` (the response is linear in it): a retried
+    /// step of a tenth asks the same relative steadiness of κ, where the absolute rates would
+    /// call a response of 0.03 m/s² that doubles every second steady.
     fn steady(&self, o: &Signals, s: &ManeuverSettings, window_s: f64) -> bool {
-        let ay_tol = s.gain_test.steady_ay_rate_mps3 * window_s;
-        let beta_tol = s.gain_test.steady_beta_rate_radps * window_s;
+        let scale = (self.step / s.gain_test.delta_rad).min(1.0);
+        let ay_rate = s.gain_test.steady_ay_rate_mps3 * scale;
+        let ay_tol = ay_rate * window_s;
+        let beta_tol = s.gain_test.steady_beta_rate_radps * scale * window_s;
         let (a1, a2) = self.ay.changes();
         let (b1, b2) = self.beta.changes();
-        o.ay_rate.abs() < s.gain_test.steady_ay_rate_mps3
+        o.ay_rate.abs() < ay_rate
             && self.ay.ready()
             && a1.abs() < ay_tol
             && a2.abs() < ay_tol

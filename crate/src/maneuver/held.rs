@@ -91,6 +91,28 @@ pub struct Held {
     /// the simulation diverged); `None` when it ran its full length.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stop: Option<StopReason>,
+    /// The mean slip angle of the front and of the rear tires at the last sample [rad], for a
+    /// model that reports them (`alpha_FL_rad` … `alpha_RR_rad` among its signals).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha_rad: Option<[f64; 2]>,
+}
+
+/// The mean front and rear slip angles [rad] a model reports among its signals, if it does.
+fn axle_slip_angles<M: VehicleModel>(model: &M) -> Option<[f64; 2]> {
+    let names = model.signal_names();
+    let at = |n: &str| names.iter().position(|x| *x == n);
+    let idx = [
+        at("alpha_FL_rad")?,
+        at("alpha_FR_rad")?,
+        at("alpha_RL_rad")?,
+        at("alpha_RR_rad")?,
+    ];
+    let mut out = vec![0.0; names.len()];
+    model.signals(&mut out);
+    Some([
+        0.5 * (out[idx[0]] + out[idx[1]]),
+        0.5 * (out[idx[2]] + out[idx[3]]),
+    ])
 }
 
 /// The test as a [`Driver`].
@@ -222,5 +244,6 @@ pub fn held_steering<M: VehicleModel>(
         yaw_err_radps: d.yaw_err,
         steps: plant.model_steps,
         stop: end.stop,
+        alpha_rad: axle_slip_angles(&plant.model),
     }
 }

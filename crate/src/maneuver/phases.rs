@@ -109,10 +109,22 @@ const CHECK_AX_MPS2: f64 = 0.05;
 const RETRY_GAIN: f64 = 0.25;
 /// Time constant of the torque mean the settle check holds [s].
 const TORQUE_MEAN_S: f64 = 0.5;
-/// The gain test is retried with a step this share of the one the car did not hold, down
-/// to `RETRY_STEPS` retries.
+/// The gain test is retried with a step this share of the one the car did not hold, from
+/// the settled straight-running state it started from, up to `RETRY_STEPS` times: where the
+/// car spun off under the step, where its response still grew at the longest wait, and where
+/// it left calm under the step (the tire drag of the step's turn took v or a_x out of the
+/// gain test's tolerances: the step is not small for this car). Near its critical speed a
+/// car's straight-running gain is large (ocd-mf-simple at v = 90, g̃ = 9.8, a_x = −16: κ ≈
+/// 19,000 m/s²/rad, so 0.001 rad takes a_y from 0 to 14.5 m/s² in 3 s); settling again from
+/// the turn and restarting the same step repeated itself to the digit until the time limit.
+/// A car that does not hold even the smallest step straight running does not hold: at
+/// v = 90, g̃ = 4.9, a_x = −14 a_y grows as e^(1.0 t) after 10⁻⁴ and 10⁻⁵ rad alike.
 const STEP_RETRY_SHARE: f64 = 0.1;
-const RETRY_STEPS: u32 = 1;
+const RETRY_STEPS: u32 = 2;
+/// A car that leaves calm under the step while a_y cosβ has moved less than this from the
+/// test's start [m/s²] was not disturbed by the step's turn (e.g. driven wheels that spin up
+/// and grip in turn): it settles again, and the settle check names its limit.
+const STEP_TURN_MPS2: f64 = 0.5;
 
 /// How the run's phases ended (built once per run, so its size does not matter).
 #[allow(clippy::large_enum_variant)]
@@ -373,14 +385,14 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
         };
         match g.sample(Signals::of(o), s, &n) {
             GainStep::Steer(d) => Some(Control::Steer(d)),
-            GainStep::Restart => {
+            GainStep::Restart if g.response(&Signals::of(o)) < STEP_TURN_MPS2 => {
                 self.stage = Stage::Settle { since: o.i };
                 Some(Control::Steer(0.0))
             }
-            GainStep::Diverges => match self.gain_start.take() {
+            GainStep::Restart | GainStep::Diverges => match self.gain_start.take() {
                 Some(saved) if self.step_retries < RETRY_STEPS => {
                     // A smaller step from the settled straight-running state: a car whose
-                    // fold lies below the first step holds it.
+                    // fold lies below the first step, or whose gain is large, holds it.
                     self.step_retries += 1;
                     self.step *= STEP_RETRY_SHARE;
                     *plant = Plant::resume(&saved, plant.c);

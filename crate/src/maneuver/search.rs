@@ -116,8 +116,12 @@ impl Branch {
     }
 }
 
-/// Holds after which a search that found no steady one gives up.
-const NONE_STEADY_HOLDS: usize = 5;
+/// Holds after which a search that found no steady one gives up. Each halves the distance
+/// to the ramp's first state, so eight reach 1/256 of it: near the traction limit the fold
+/// lies close to the gain test's step (MF52, 4 ms, v = 40, a_x = 9.0: between 1.0e-4 and
+/// 1.33e-4 rad, with the first hold at 6e-4), where five holds (1/32) stopped short of it
+/// and called a car `no_steady_state` that holds a_y cosβ ≈ 0.5 m/s² beside two that do.
+const NONE_STEADY_HOLDS: usize = 8;
 
 /// The steady holds' end states, for the next hold to start from.
 struct Start<M> {

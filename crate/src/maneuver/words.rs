@@ -291,7 +291,7 @@ pub fn stop_sentence(reason: StopReason, stop: Option<&StopDetail>) -> String {
         ),
         StopReason::StraightUnstable => format!(
             "not open-loop stable near straight running under this load: even a steering step \
-             of a ten-thousandth of a radian spins the car{at}"
+             of a hundred-thousandth of a radian makes the car run away from straight running{at}"
         ),
         StopReason::DriverOscillation => format!(
             "our driver, not the car: the speed controller kept the car oscillating (checked{at}), \

@@ -15,6 +15,12 @@ pub struct VerifyArgs {
     /// Worker threads (default: all cores). The check does not depend on it.
     #[arg(long, value_name = "N", value_parser = crate::args::threads)]
     threads: Option<usize>,
+    /// Also look for a stable branch detached from the one that grows from straight running:
+    /// each fold's run is held at 2, 5 and 10 times its largest steady δ, raised in 4 s. Found
+    /// branches are listed after the table and in verify.csv's detached_* columns; they do
+    /// not make a check disagree (three more 64 s holds per oversteer run).
+    #[arg(long)]
+    detached: bool,
 }
 
 /// Runs the check, prints the table and writes verify.csv beside the gggv.json. `Ok(false)`
@@ -49,7 +55,7 @@ pub fn command(a: VerifyArgs) -> Result<bool, String> {
         .build()
         .map_err(|e| format!("cannot start the thread pool: {e}"))?;
     let checks = pool
-        .install(|| verify::verify(&result, &spec, &progress))
+        .install(|| verify::verify(&result, &spec, a.detached, &progress))
         .map_err(super::err)?;
     bar.finish_and_clear();
     println!(
@@ -73,6 +79,33 @@ pub fn command(a: VerifyArgs) -> Result<bool, String> {
                 .map_or("-".to_string(), |d| format!("{:+.2}%", 100.0 * d)),
             c.verdict
         );
+    }
+    let found: Vec<_> = checks
+        .iter()
+        .filter_map(|c| c.detached.map(|d| (c, d)))
+        .collect();
+    if a.detached {
+        println!(
+            "detached stable branches above the limit (held when steered into in 4 s from straight running): {}",
+            found.len()
+        );
+        for (c, d) in &found {
+            let t = &result.runs[c.run].target;
+            let slip = d.alpha_rad.map_or(String::new(), |[f, r]| {
+                format!(", slip angles front {f:.4} rear {r:.4} rad")
+            });
+            println!(
+                "  g̃ {} μ {} v {} a_x {}: δ {:.6}–{:.6} rad, a_y cosβ up to {:.4} m/s² (limit {:.4}){slip}",
+                t.gz_mps2,
+                t.mu,
+                t.v_mps,
+                t.ax_mps2,
+                d.delta_rad[0],
+                d.delta_rad[1],
+                d.ay_vf_mps2,
+                c.reported_ay_vf_mps2
+            );
+        }
     }
     let bad = checks.iter().filter(|c| !c.agrees).count();
     let out = dir.join("verify.csv");
