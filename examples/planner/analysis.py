@@ -32,6 +32,16 @@ def sweep_points(rows, v, g):
     return pts
 
 
+def rel_paths(text, out, root):
+    """The report names files in OUT_DIR relative to it (the report lies there) and the
+    repository's files relative to the repository root, never by a machine's absolute paths:
+    every occurrence of OUT_DIR/ and of the repository root/ in `text` is dropped (OUT_DIR
+    first: it may lie inside the repository)."""
+    for base in sorted({os.path.abspath(out), os.path.abspath(root)}, key=len, reverse=True):
+        text = text.replace(base + os.sep, "")
+    return text
+
+
 def interp_alpha(alpha, rho, a):
     return float(np.interp(a, alpha, rho))
 
@@ -313,8 +323,10 @@ def write_report(cfg, out, veh, caps, D, ours, rows, status_count, failed, L, fa
              f"({'TUMRT' + chr(39) + 's ranges, 10..90 m/s and 0.5..3.5 g, at 5 values each instead of 20' if cfg['name'] == 'full' else 'a coarse 3 × 3 subset of TUMRT' + chr(39) + 's ranges'}); "
              f"TUMRT's NLP at {cfg['n_alpha'] or '—'} polar angles (instead of 250); both sets give ρ on "
              f"linspace(−π, π, {len(ours.alpha)}).")
-    o.append(f"- `{' '.join(os.path.relpath(c, out) if os.path.isabs(c) and c.startswith(out) else c for c in sweep_cmd)}`")
-    o.append(f"- {sweep_summary}")
+    root = M.ROOT
+    o.append(f"- `{rel_paths(' '.join(sweep_cmd), out, root)}` (paths in the repository relative to its root, "
+             "paths in this folder relative to it)")
+    o.append(f"- {rel_paths(sweep_summary, out, root)}")
     o.append(f"- statuses: {', '.join(f'{k} {v}' for k, v in sorted(status_count.items()))}.")
     if failed:
         o.append("- failed runs (left out of the envelope by the export, which joins their feasible neighbours): " +
