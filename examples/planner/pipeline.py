@@ -193,13 +193,29 @@ def tumrt_diagram(copy, cfg, out):
     sh([sys.executable, "gen_gg_diagrams.py"], os.path.join(out, "logs", "tumrt-gen_gg_diagrams.log"), cwd=gd, env=env)
 
 
+# fit_diamond: keep a slice's traction limit (a_x,max ≥ TRACTION_FRAC of it) when that costs at
+# most TRACTION_TOL of TUMRT's fitting objective
+TRACTION_FRAC = 0.95
+TRACTION_TOL = 0.03
+
+
 def fit_diamond(alpha_list, rho, cap):
     """The diamond (p, a_x,min, a_x,max, a_y,max) of one slice: the planner's problem as
     TUMRT's gen_diamond_representation.py states it (maximise Σ ρ_d(α_j)² over the 200 angles
     α_j = linspace(−π/2, π/2, 200), ρ_d ≤ ρ at each, p ∈ [1, 2], a_x,max ≤ ρ(π/2)), here also
     a_x,max ≤ cap. Solved by search: p on a grid of 41, |a_x,min| on a grid of 71 fractions of
     ρ(−π/2); for each pair the largest a_y,max and then the largest a_x,max that keep the diamond
-    inside ρ follow in closed form from ρ_tire(α) = ((|sin α|/A)^p + (cos α/Y)^p)^(−1/p)."""
+    inside ρ follow in closed form from ρ_tire(α) = ((|sin α|/A)^p + (cos α/Y)^p)^(−1/p).
+
+    Traction first where it is nearly free: the objective hardly depends on a_x,max (it only
+    shapes the few angles near +π/2, and a power-capped slice has a small one), so its optimum
+    may give up the slice's traction limit for a slightly rounder rest, at one grid point and
+    not at its neighbours (at v = 70, g̃ = 12.26: a_x,max 0.18 instead of 3.90 for 2.2 % of the
+    objective). The planner reads a_x,max as the traction limit and interpolates it linearly
+    between grid points, so such a dent slows the line around it and kept IPOPT from converging
+    on Mount Panorama. Hence: among the candidates within TRACTION_TOL of the best objective
+    whose a_x,max reaches TRACTION_FRAC of the slice's traction limit min(cap, ρ(π/2)), the one
+    with the largest objective; the plain optimum where there is none."""
     al = np.linspace(-np.pi / 2, np.pi / 2, 200)
     r = np.interp(al, alpha_list, rho) * (1.0 - 1e-9)
     s, c = np.abs(np.sin(al)), np.cos(al)
@@ -208,6 +224,7 @@ def fit_diamond(alpha_list, rho, cap):
     a_hi = r[0]
     x_hi = min(cap, r[-1])
     best = (-1.0, 1.0, 0.0, 0.0, 0.0)
+    cand = []  # (objective, p, A, X, Y) of the candidates that keep the traction limit
     if a_hi <= 0 or r[len(r) // 2] <= 0:
         return 1.0, 0.0, 0.0, 0.0
     for p in np.linspace(1.0, 2.0, 41):
@@ -227,6 +244,10 @@ def fit_diamond(alpha_list, rho, cap):
             f = float(np.sum(rd ** 2))
             if f > best[0]:
                 best = (f, p, A, X, Y)
+            if X >= TRACTION_FRAC * x_hi and (not cand or f > cand[0]):
+                cand = (f, p, A, X, Y)
+    if cand and cand[0] >= (1.0 - TRACTION_TOL) * best[0]:
+        best = cand
     _, p, A, X, Y = best
     return p, -A, X, Y
 
