@@ -35,10 +35,14 @@ def sweep_points(rows, v, g):
 def rel_paths(text, out, root):
     """The report names files in OUT_DIR relative to it (the report lies there) and the
     repository's files relative to the repository root, never by a machine's absolute paths:
-    every occurrence of OUT_DIR/ and of the repository root/ in `text` is dropped (OUT_DIR
-    first: it may lie inside the repository)."""
-    for base in sorted({os.path.abspath(out), os.path.abspath(root)}, key=len, reverse=True):
-        text = text.replace(base + os.sep, "")
+    every occurrence of OUT_DIR/ and of the repository root/ in `text` is dropped, and a gggv
+    built elsewhere is named by $CARGO_TARGET_DIR (the longest base first: OUT_DIR may lie
+    inside the repository)."""
+    bases = {os.path.abspath(out): "", os.path.abspath(root): ""}
+    if os.environ.get("CARGO_TARGET_DIR"):
+        bases.setdefault(os.path.abspath(os.environ["CARGO_TARGET_DIR"]), "$CARGO_TARGET_DIR" + os.sep)
+    for base in sorted(bases, key=len, reverse=True):
+        text = text.replace(base + os.sep, bases[base])
     return text
 
 
