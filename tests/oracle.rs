@@ -274,12 +274,17 @@ struct Oracle {
 
 impl Oracle {
     fn new(p: Params, ax: f64) -> Self {
+        Self::at(p, ax, SPEED_MPS, G_MPS2)
+    }
+
+    /// The oracle at speed `v` [m/s] and apparent vertical acceleration `gz` [m/s²].
+    fn at(p: Params, ax: f64, v: f64, gz: f64) -> Self {
         Self {
             p,
             mu: 1.0,
-            v: SPEED_MPS,
+            v,
             ax,
-            gz: G_MPS2,
+            gz,
             drive: DriveSettings::default(),
             fd: 1e-5,
         }
@@ -523,11 +528,15 @@ impl Oracle {
 }
 
 fn qss(p: Params, ax: f64) -> RunResult {
+    qss_at(p, ax, SPEED_MPS, G_MPS2)
+}
+
+fn qss_at(p: Params, ax: f64, v: f64, gz: f64) -> RunResult {
     let mut model = SingleTrack::new(p);
     let target = Target {
-        gz_mps2: G_MPS2,
+        gz_mps2: gz,
         mu: 1.0,
-        v_mps: SPEED_MPS,
+        v_mps: v,
         ax_mps2: ax,
     };
     let settings = ManeuverSettings {
@@ -550,12 +559,17 @@ fn qss(p: Params, ax: f64) -> RunResult {
 
 /// Compares the driver with the oracle at every a_x; returns the worst relative error.
 fn compare(p: Params, axs: &[f64], kind: LimitKind, status: Status) -> f64 {
+    compare_at(p, axs, kind, status, SPEED_MPS, G_MPS2)
+}
+
+/// [`compare`] at speed `v` and apparent vertical acceleration `gz`.
+fn compare_at(p: Params, axs: &[f64], kind: LimitKind, status: Status, v: f64, gz: f64) -> f64 {
     let mut worst: f64 = 0.0;
     let mut failures = Vec::new();
     for &ax in axs {
-        let limit = Oracle::new(p, ax).limit();
+        let limit = Oracle::at(p, ax, v, gz).limit();
         assert_eq!(limit.kind, kind, "a_x {ax}: {limit:?}");
-        let r = qss(p, ax);
+        let r = qss_at(p, ax, v, gz);
         let got = r.ay_corr_mps2.unwrap_or(f64::NAN);
         let want = limit.at.ay_corr;
         let err = (got - want) / want;
@@ -615,6 +629,45 @@ fn oversteer_limits_match_the_oracle() {
         &[-6.0, -4.0, -2.0, 0.0, 2.0, 4.0],
         LimitKind::Fold,
         Status::Oversteer,
+    );
+}
+
+/// The planner grid's corner (planner-grid issue): v = 90 m/s and g̃ = 30 m/s², three times
+/// the load, at the speed where drag is 3.2 kN. The understeering car's peaks are within the
+/// same 0.2 % of the oracle (under braking the wheel torque there crosses zero along the
+/// branch, which the oracle's continuation does not follow: a_x ≥ 0 only).
+#[test]
+fn understeer_limits_match_the_oracle_at_90_mps_and_30_mps2() {
+    compare_at(
+        UNDERSTEER,
+        &[0.0, 1.5, 3.0],
+        LimitKind::Peak,
+        Status::Understeer,
+        90.0,
+        30.0,
+    );
+}
+
+/// The oversteering car there: the search's limit lies 4.4–5.8 % below the oracle's fold
+/// (7.14, 9.85 and 9.83 m/s² at a_x = −6, 0 and 4). The branch is so steep near its fold
+/// (at a_x = 0 a_y cosβ climbs from 9.28 to 9.85 m/s² over the last 1e-5 rad of δ, 0.6 % of
+/// it) that holds near it stay undecided for 30 s, and the fold fitted through the steady
+/// holds, 6 % above the best of them, is beyond the 4 % the result accepts
+/// (`search.fold_max_share`), so the best steady hold is reported. A limit too low, not too
+/// high; open (planner-grid issue). With `search.fold_max_share` = 0.08 instead of 0.04 the
+/// errors become +0.23, +0.24 and +0.27 % (and the 25 m/s tests still pass), but that moves
+/// the planner grids' flat folds, which `gggv verify` already finds above its holds, and is
+/// not measured there yet. Run with `cargo test --test oracle -- --ignored`.
+#[test]
+#[ignore = "open defect: the search is 4.4-5.8 % below the oracle's fold at v = 90, g = 30"]
+fn oversteer_limits_match_the_oracle_at_90_mps_and_30_mps2() {
+    compare_at(
+        OVERSTEER,
+        &[-6.0, 0.0, 4.0],
+        LimitKind::Fold,
+        Status::Oversteer,
+        90.0,
+        30.0,
     );
 }
 
