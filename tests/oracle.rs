@@ -527,10 +527,6 @@ impl Oracle {
     }
 }
 
-fn qss(p: Params, ax: f64) -> RunResult {
-    qss_at(p, ax, SPEED_MPS, G_MPS2)
-}
-
 fn qss_at(p: Params, ax: f64, v: f64, gz: f64) -> RunResult {
     let mut model = SingleTrack::new(p);
     let target = Target {
