@@ -15,6 +15,11 @@
 //! is `v3=`: the same JSON with the grouped keys, always compressed. `v1=` and `v2=` links
 //! hold the flat keys of before (`maneuver.settle_max_s`); they read as ever, their keys moved
 //! to the groups ([`crate::maneuver::migrate_keys`]).
+//!
+//! A link holds only what differs from the defaults of the build that wrote it, so when a
+//! default changes, the link version goes up and older links open with the old value where
+//! they do not give one ([`OLD_DEFAULTS`]): `v4=` links are `v3=` links written after
+//! `maneuver.search.fold_max_share` went from 0.04 to 0.08.
 
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 use base64::Engine as _;
@@ -28,7 +33,13 @@ use crate::setup::{Setup, OCD_FILE};
 
 /// The share-link format version this build writes (grouped manoeuvre keys, compressed),
 /// and the newest it reads.
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
+
+/// Manoeuvre defaults that changed since an older link version: (the newest link version
+/// written with the old default, the settings group, the key, the old default). A link of
+/// that version or older that does not give the key opens with the old default, as the
+/// build that wrote it meant.
+pub const OLD_DEFAULTS: &[(u32, &str, &str, f64)] = &[(3, "search", "fold_max_share", 0.04)];
 
 /// The most bytes a compressed link may inflate to (a bomb is refused, not expanded).
 const MAX_INFLATED: usize = 8 << 20;
@@ -182,7 +193,7 @@ pub fn encode(setup: &Setup, view: &View) -> Result<String> {
     })
 }
 
-/// The fragment (without `#`) of a whole [`Link`]: `v3=` and the compressed JSON.
+/// The fragment (without `#`) of a whole [`Link`]: `v4=` and the compressed JSON.
 pub fn encode_link(link: &Link) -> Result<String> {
     let mut out = payload(&link.setup)?;
     if link.view != View::default() {
@@ -261,9 +272,9 @@ pub fn decode_link(fragment: &str) -> Result<Link> {
         Some(v) => serde_json::from_value(v).map_err(|e| share_error(format!("view: {e}")))?,
         None => View::default(),
     };
-    let setup = setup_of(value)?;
+    let setup = setup_of(value, version)?;
     let compare = match compare {
-        Some(a) => Some(setup_of(a).map_err(|e| match e {
+        Some(a) => Some(setup_of(a, version).map_err(|e| match e {
             Error::Config { message, .. } => share_error(format!("compare: {message}")),
             other => share_error(format!("compare: {other}")),
         })?),
@@ -276,8 +287,31 @@ pub fn decode_link(fragment: &str) -> Result<Link> {
     })
 }
 
-/// One setup of a link's payload, merged over its model's defaults and checked.
-fn setup_of(mut value: Value) -> Result<Setup> {
+/// Gives a link of `version` the defaults of the build that wrote it ([`OLD_DEFAULTS`])
+/// where it does not give the value itself; its flat keys of before the groups are moved
+/// to them first.
+fn old_defaults(value: &mut Value, version: u32) -> Result<()> {
+    let Some(top) = value.as_object_mut() else {
+        return Ok(());
+    };
+    for &(_, group, key, old) in OLD_DEFAULTS.iter().filter(|d| version <= d.0) {
+        let maneuver = top
+            .entry("maneuver")
+            .or_insert_with(|| Value::Object(Map::new()));
+        let Value::Object(m) = maneuver else {
+            return Ok(()); // not a table: the setup's reader names it
+        };
+        crate::maneuver::migrate_keys(m).map_err(|e| share_error(format!("maneuver: {e}")))?;
+        let table = m.entry(group).or_insert_with(|| Value::Object(Map::new()));
+        if let Value::Object(t) = table {
+            t.entry(key).or_insert_with(|| Value::from(old));
+        }
+    }
+    Ok(())
+}
+
+/// One setup of a link's payload of `version`, merged over its model's defaults and checked.
+fn setup_of(mut value: Value, version: u32) -> Result<Setup> {
     let model = value
         .get("model")
         .and_then(Value::as_str)
@@ -285,6 +319,7 @@ fn setup_of(mut value: Value) -> Result<Setup> {
         .to_string();
     crate::registry::find(&model)?;
     expand_car(&mut value)?;
+    old_defaults(&mut value, version)?;
     let mut setup = Setup::from_text(&value.to_string(), "the share link", None, None)?;
     setup.validate()?;
     if setup.model == OCD_FILE {
@@ -308,8 +343,28 @@ mod tests {
     fn default_setup_gives_a_short_link_that_round_trips() {
         let s = Setup::default();
         let link = encode(&s, &View::default()).unwrap();
-        assert!(link.starts_with("v3=") && link.len() < 90, "{link}");
+        assert!(link.starts_with("v4=") && link.len() < 90, "{link}");
         assert_eq!(decode(&link).unwrap(), (s, View::default()));
+    }
+
+    #[test]
+    fn a_link_of_before_a_default_changed_opens_with_the_old_default() {
+        let s = Setup::default();
+        assert_eq!(s.maneuver.search.fold_max_share, 0.08);
+        let link = encode(&s, &View::default()).unwrap();
+        // The same payload as a version-3 link: written when the default was 0.04.
+        let old = link.replacen("v4=", "v3=", 1);
+        let (opened, _) = decode(&old).unwrap();
+        assert_eq!(opened.maneuver.search.fold_max_share, 0.04);
+        // A value the old link gives stands; written again, the link says 0.04 itself.
+        let mut given = s.clone();
+        given.maneuver.search.fold_max_share = 0.06;
+        let old = encode(&given, &View::default())
+            .unwrap()
+            .replacen("v4=", "v3=", 1);
+        assert_eq!(decode(&old).unwrap().0, given);
+        let again = encode(&opened, &View::default()).unwrap();
+        assert_eq!(decode(&again).unwrap().0, opened);
     }
 
     #[test]
@@ -361,7 +416,7 @@ mod tests {
         s.ocd.set = car.to_json_map().into_iter().collect();
         s.grid.v = Range::new(30.0, 50.0, 2);
         let link = encode(&s, &View::default()).unwrap();
-        assert!(link.starts_with("v3=") && link.len() < 300, "{link}");
+        assert!(link.starts_with("v4=") && link.len() < 300, "{link}");
         let (back, _) = decode(&link).unwrap();
         assert_eq!(back, s);
         assert_eq!(back.ocd_params().unwrap(), car);
@@ -405,7 +460,7 @@ mod tests {
             compare: Some(a.clone()),
         };
         let text = encode_link(&link).unwrap();
-        assert!(text.starts_with("v3="), "{text}");
+        assert!(text.starts_with("v4="), "{text}");
         assert_eq!(decode_link(&text).unwrap(), link);
         // A bad pinned setup is named as such.
         let json = r#"{"model":"validation","compare":{"validation":{"mass_kg":-1}}}"#;

@@ -35,6 +35,7 @@ fn saved_validation() -> ManeuverSettings {
     m.settle.mean_window_s = 0.2;
     m.gain_test.return_ay_mps2 = 0.02;
     m.stop.diverged_accel_mps2 = 90.0;
+    m.search.fold_max_share = 0.04;
     m
 }
 
@@ -68,6 +69,7 @@ fn a_gggv_json_of_before_the_groups_loads_into_them() {
         "maneuver.mean_window_s=0.2",
         "maneuver.step_return_ay_mps2=0.02",
         "maneuver.diverged_accel_mps2=90",
+        "maneuver.hold.fold_max_share=0.04",
     ];
     let mut by_set = Setup::default().with_overrides(&sets).unwrap();
     by_set.grid = s.grid;
@@ -116,7 +118,13 @@ fn a_toml_file_of_before_the_groups_loads_into_them() {
     // The whole setup as gggv read that file then (its sweep's gggv.json) is this setup.
     let as_read = fixture("setup-2026-12-toml-as-read.json");
     let mut then = Setup::from_text(&as_read, "as-read.json", None, None).unwrap();
-    then.grid = s.grid; // that sweep ran one point of the file's grid
+    // That sweep ran one point of the file's grid. The file does not give
+    // search.fold_max_share: it reads with today's default (0.08), that sweep ran with the
+    // default of then (0.04).
+    then.grid = s.grid;
+    assert_eq!(then.maneuver.search.fold_max_share, 0.04);
+    assert_eq!(s.maneuver.search.fold_max_share, 0.08);
+    then.maneuver.search.fold_max_share = 0.08;
     assert_eq!(then, s);
 }
 
@@ -149,9 +157,12 @@ fn share_links_of_before_the_groups_open_into_them() {
     assert_eq!(a.stop.yaw_err_max_radps, 0.09);
     assert_eq!(a.stop.no_increase_s, 1.5);
     assert_eq!(a.search.fit_rel_tol, 0.004);
-    // Written again, a link is version 3 and opens to the same.
+    // Written before the default went to 0.08, both links open with 0.04.
+    assert_eq!(b.search.fold_max_share, 0.04);
+    assert_eq!(a.search.fold_max_share, 0.04);
+    // Written again, a link is version 4 and opens to the same.
     let again = share::encode_link(&share::decode_link(v2).unwrap()).unwrap();
-    assert!(again.starts_with("v3="));
+    assert!(again.starts_with("v4="));
     assert_eq!(
         share::decode_link(&again).unwrap(),
         share::decode_link(v2).unwrap()

@@ -346,7 +346,7 @@ impl ManeuverSettings {
                 ay_rel_tol: 0.01,
                 delta_rel_tol: 5e-4,
                 max_holds: 16,
-                fold_max_share: 0.04,
+                fold_max_share: 0.08,
                 fit_rel_tol: 0.003,
                 verified_share: 0.005,
             },
