@@ -14,6 +14,11 @@
 //!   of the driven axle at about 23 Hz);
 //! - the step-size independence on a corner subset: halving the control period and the
 //!   integration tolerances moves no feasible limit by more than 0.3 %.
+//! - heavy braking at ocd-mf-simple's planner grid: where the braked inner front wheel locks
+//!   during a held test, `gggv verify` names it and compares no sliding state with the limit
+//!   (v 50, g̃ 19.6, a_x −26: the reported limit is within 1 % of what the car holds with its
+//!   wheels rolling; v 30, g̃ 19.6, a_x −18: the reported limit is a state with a locked wheel,
+//!   16 % below the rolling one, an open defect of the search, and verify does not confirm it).
 
 use gggv::maneuver::{held_steering, HeldSpec, Status, StopReason, Target};
 use gggv::model::ocd::{state, OcdModel};
@@ -345,4 +350,138 @@ fn a_detached_stable_branch_is_found_and_named() {
     assert!(d.ay_vf_mps2 > 4.0 * limit, "{d:?}");
     let [front, rear] = d.alpha_rad.expect("slip angles");
     assert!(front > 0.0 && rear > 0.0, "{front} {rear}");
+}
+
+/// Held from straight running (δ raised at the run's ramp rate δ̇, held 60 s; the `gggv
+/// verify` hold).
+fn held_mf_simple(t: &Target, delta: f64, rate: f64) -> gggv::maneuver::Held {
+    let setup = Setup::from_text("{}", "test", Some("ocd-mf-simple"), None).unwrap();
+    let model = OcdModel::builtin("ocd-mf-simple").unwrap();
+    let spec = HeldSpec::default().at_rate(delta, Some(rate));
+    let h = held_steering(&model, t, &setup.maneuver, &setup.drive, &spec, delta);
+    eprintln!("  held δ = {delta:.9}: {h:?}");
+    h
+}
+
+/// `gggv verify` of the one run at `t` (ocd-mf-simple): the run and its check.
+fn verify_one(t: &Target) -> (gggv::maneuver::RunResult, gggv::verify::RunCheck) {
+    let mut setup = Setup::from_text("{}", "test", Some("ocd-mf-simple"), None).unwrap();
+    setup.grid.v = Range::single(t.v_mps);
+    setup.grid.gz = Range::single(t.gz_mps2);
+    setup.grid.ax = Range::single(t.ax_mps2);
+    setup.grid.insert_zero_ax = false;
+    let result = sweep::run_setup(&setup, &sweep::Hooks::default()).unwrap();
+    let checks = gggv::verify::verify(&result, &HeldSpec::default(), false, &|_, _| {}).unwrap();
+    let c = checks.into_iter().next().expect("one feasible run");
+    eprintln!("verify: {}", c.verdict);
+    (result.runs[0].clone(), c)
+}
+
+/// The front-left wheel: the inner front wheel of these left turns.
+const FL_ONLY: [bool; 4] = [true, false, false, false];
+
+/// Under heavy braking the braked inner front wheel sets the fold, and it locks slowly.
+/// ocd-mf-simple at v = 50 m/s, g̃ = 19.6 m/s², a_x = −26 m/s²: the run reports a_y cosβ =
+/// 22.836 m/s² with the bracket δ = 0.0124683 / 0.0124742 rad (its holds there last 6.5 and
+/// 2.3 s). Held from straight running at the run's δ̇ (6.56e-4 rad/s, a 19 s rise), the car
+/// follows the search's holds to within 0.01 % of a_y,corr at every δ up to 0.0124563 rad and
+/// holds it there for 240 s; at 0.0124683 rad it reaches the run's state (a_y cosβ 22.83), but
+/// the front-left wheel's slip creeps from −0.042 to −0.063 while a_y cosβ and β are still,
+/// and 17.6 s after the steering reached δ the wheel locks (slip −1; at 1 ms as at 2 ms). The
+/// car then settles with that wheel sliding at a_y cosβ = 2.38 m/s², as still as a steady
+/// turn, which `gggv verify` used to compare with the limit ("−89.6 %"). The physical numbers:
+/// the fold lies between 0.0124563 and 0.0124683 rad, the reported limit is within 1 % above
+/// the largest a_y cosβ held with rolling wheels (22.71 at 0.0124558 rad, −0.55 %), and the
+/// check never compares a state with a locked wheel with the limit.
+#[test]
+fn a_braked_front_wheel_that_locks_slowly_is_named_not_compared() {
+    let t = target(50.0, 19.6, -26.0);
+    let rate = 6.560782e-4;
+    let (r, c) = verify_one(&t);
+    let reported = r.ay_vf_mps2.unwrap();
+    assert!((reported / 22.836 - 1.0).abs() < 0.01, "{reported}");
+    // The run's largest steady δ: the wheel locks after the car held the run's state.
+    let past = held_mf_simple(&t, 0.012468266, rate);
+    assert!(!past.steady, "{past:?}");
+    assert_eq!(past.stop, Some(StopReason::BrakeLimit), "{past:?}");
+    assert_eq!(past.stop_wheels, FL_ONLY, "{past:?}");
+    let after = past.stop_after_raise_s.unwrap();
+    assert!(after > 10.0 && after < 25.0, "{after}");
+    assert!(
+        (past.peak_ay_vf_mps2.unwrap() / reported - 1.0).abs() < 0.01,
+        "{past:?}"
+    );
+    // 0.1 % less δ: the car holds it with rolling wheels, within 1 % of the reported limit.
+    let below = held_mf_simple(&t, 0.012455797, rate);
+    assert!(below.steady && below.stop.is_none(), "{below:?}");
+    let d = below.ay_vf_mps2 / reported - 1.0;
+    assert!(d < 0.0 && d > -0.01, "{d}");
+    // The check: a steady held a_y it compares is on the branch (within 1 %), never the
+    // locked wheel's; where it disagrees, it says which wheel went.
+    assert!(
+        c.held_ay_vf_mps2
+            .is_none_or(|a| (a / reported - 1.0).abs() < 0.01),
+        "{c:?}"
+    );
+    if !c.agrees {
+        assert!(
+            c.verdict.contains("front-left wheel locks"),
+            "{}",
+            c.verdict
+        );
+    }
+}
+
+/// A limit that is a state with a locked wheel: ocd-mf-simple at v = 30 m/s, g̃ = 19.6 m/s²,
+/// a_x = −18 m/s². Held from straight running at the run's δ̇ (3.11e-3 rad/s), δ = 0.07761 rad
+/// holds a_y cosβ = 28.09 m/s² for 60 s with every wheel rolling (front-left slip −0.045); at
+/// 0.07856 rad (the search's first hold) the front-left wheel locks 2.5 s after the steering
+/// reached δ, and the car settles with it sliding at a_y cosβ = 22.61 m/s², the value the
+/// search's hold there took as steady. The run reports 23.66 m/s² (its largest steady δ
+/// 0.08170 rad, where the wheel locks 0.1 s after the rise): a state with a locked wheel, 16 %
+/// below what the car holds rolling. `gggv verify` agreed with it (its hold slid into the same
+/// state); it must not.
+#[test]
+fn a_limit_with_a_locked_wheel_is_not_confirmed() {
+    let t = target(30.0, 19.6, -18.0);
+    let rate = 3.114692e-3;
+    let rolling = held_mf_simple(&t, 0.07761, rate);
+    assert!(rolling.steady && rolling.stop.is_none(), "{rolling:?}");
+    assert!(rolling.ay_vf_mps2 > 27.5, "{rolling:?}");
+    let locks = held_mf_simple(&t, 0.07856, rate);
+    assert_eq!(locks.stop, Some(StopReason::BrakeLimit), "{locks:?}");
+    assert_eq!(locks.stop_wheels, FL_ONLY, "{locks:?}");
+    assert!(
+        locks.peak_ay_vf_mps2.unwrap() > rolling.ay_vf_mps2,
+        "{locks:?}"
+    );
+    let (r, c) = verify_one(&t);
+    let reported = r.ay_vf_mps2.unwrap();
+    assert!(
+        !c.agrees || reported >= (1.0 - 0.01) * rolling.ay_vf_mps2,
+        "verify agrees with {reported:.4} m/s², below the rolling {:.4}: {}",
+        rolling.ay_vf_mps2,
+        c.verdict
+    );
+}
+
+/// Open defect (the stability search, not `gggv verify`): the search takes a hold whose
+/// braked inner front wheel locked for a steady one, so at v = 30 m/s, g̃ = 19.6 m/s²,
+/// a_x = −18 m/s² it reports a_y cosβ = 23.66 m/s², a state with the front-left wheel sliding,
+/// where the car holds at least 28.09 m/s² with every wheel rolling (see
+/// [`a_limit_with_a_locked_wheel_is_not_confirmed`]).
+#[test]
+#[ignore = "open defect: the stability search counts a hold with a locked wheel as steady"]
+fn the_limit_is_not_a_state_with_a_locked_wheel() {
+    let t = target(30.0, 19.6, -18.0);
+    let setup = Setup::from_text("{}", "test", Some("ocd-mf-simple"), None).unwrap();
+    let (r, _) = sweep::run_single(&setup, &t).unwrap();
+    let reported = r.ay_vf_mps2.unwrap();
+    let rolling = held_mf_simple(&t, 0.07761, 3.114692e-3);
+    assert!(rolling.steady, "{rolling:?}");
+    assert!(
+        reported >= (1.0 - 0.01) * rolling.ay_vf_mps2,
+        "reported {reported:.4}, held rolling {:.4}",
+        rolling.ay_vf_mps2
+    );
 }

@@ -10,6 +10,14 @@
 //! a_x = 3 m/s², δ = 0.04726 rad: a 4 s raise spins, a 12 s raise holds a_y cosβ = 12.93
 //! m/s² for 120 s).
 //!
+//! A wheel that locks or spins ends a held test (as it ends a run's settle): the car has left
+//! the turn it held, however still the state it slides into (ocd-mf-simple, v = 50 m/s,
+//! g̃ = 19.6 m/s², a_x = −26 m/s²: at the run's largest steady δ the car holds the run's
+//! a_y cosβ = 22.84 m/s² for 17 s while the braked inner front wheel's slip creeps towards
+//! its peak, then that wheel locks and the car settles at 2.38 m/s² with it sliding). Such a
+//! hold is not steady, and the check names the wheel, when it went, and the largest a_y cosβ
+//! the car reached before; it never compares the sliding state's a_y with the limit.
+//!
 //! The checks:
 //!
 //! - a limit from the stability search: the largest steady δ of its bracket must be steady,
@@ -136,6 +144,38 @@ fn tasks(run: usize, r: &RunResult, detached: bool) -> Vec<Task> {
     }
 }
 
+/// What happened in a held test a wheel ended, e.g. "the car reached a_y cosβ = 22.83 m/s²
+/// (reported 22.84), then beyond the braking limit: the front-left wheel locks at 17.6 s
+/// after the steering reached δ". The car leaves the turn it held: near a fold under braking
+/// the slip of the braked inner front wheel can creep towards its force peak for many
+/// seconds while a_y cosβ and β are still, then the wheel locks; a hold shorter than that
+/// creep takes the passing state for a steady one.
+fn wheel_stop_words(reason: crate::maneuver::StopReason, h: &Held, reported: f64) -> String {
+    let wheels = crate::model::WHEELS
+        .iter()
+        .zip(h.stop_wheels)
+        .filter(|(_, w)| *w)
+        .map(|(n, _)| n.to_string())
+        .collect();
+    let after = h.stop_after_raise_s.unwrap_or(f64::NAN);
+    // The sentence's time ("… locks at 17.7 s"), counted from the end of the rise, or within
+    // it where the wheel went before the steering reached δ.
+    let (t_s, when) = if after >= 0.0 {
+        (after, " after the steering reached δ".to_string())
+    } else {
+        (
+            h.raise_s + after,
+            format!(" into the steering's {:.1} s rise", h.raise_s),
+        )
+    };
+    let detail = crate::maneuver::StopDetail { t_s, wheels };
+    let sentence = crate::maneuver::stop_sentence(reason, Some(&detail));
+    format!(
+        "the car reached a_y cosβ = {:.4} m/s² (reported {reported:.4}), then {sentence}{when}",
+        h.peak_ay_vf_mps2.unwrap_or(f64::NAN)
+    )
+}
+
 /// Judges run `r` from its held tests.
 fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
     let reported = r.ay_vf_mps2.unwrap_or(f64::NAN);
@@ -146,6 +186,11 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
     for (t, h) in done {
         match t.role {
             Role::Steady if !h.steady => problems.push(match h.stop {
+                Some(reason) if h.stop_wheels.iter().any(|&w| w) => format!(
+                    "δ = {:.6} rad (largest steady) is not held: from straight running {}",
+                    t.delta_rad,
+                    wheel_stop_words(reason, h, reported)
+                ),
                 Some(reason) => format!(
                     "δ = {:.6} rad (largest steady) is not held: the held test from straight running ended early: {}",
                     t.delta_rad,

@@ -3,6 +3,15 @@
 //! controller), then δ rises linearly to the held value and stays; the test reports how much
 //! a_y cosβ and β still moved over its last stretch. It shares the plant and the stepping
 //! loop with the runs, none of the search's rules.
+//!
+//! A wheel that locks or spins ends the test, as it ends a run's settle: slip ω r / v_x − 1
+//! beyond ±[`WHEEL_SLIP_LIMIT`] for [`WHEEL_HOLD_S`]. The state the car slides into then can
+//! be as still as a steady turn (ocd-mf-simple, v = 50 m/s, g̃ = 19.6 m/s², a_x = −26 m/s²,
+//! δ = 0.012468 rad: the braked inner front wheel's slip creeps from −0.042 to −0.063 over
+//! the 17 s the car holds a_y cosβ = 22.84 m/s², then it locks, and the car settles at
+//! a_y cosβ = 2.38 m/s² with that wheel sliding, β and a_y still to 1e-14), but it is not the
+//! turn the test holds: the test reports where and when the wheel went and the largest
+//! a_y cosβ before.
 
 use serde::{Deserialize, Serialize};
 
@@ -11,6 +20,12 @@ use super::plant::{Observation, Plant};
 use super::search::ay_corr;
 use super::{DriveSettings, ManeuverSettings, Phase, StopReason, Target};
 use crate::model::VehicleModel;
+
+/// A wheel whose slip stays beyond ± this [`WHEEL_HOLD_S`] long is locked (braking) or
+/// spinning (drive): the run's settle uses the same two numbers (`phases.rs`).
+pub const WHEEL_SLIP_LIMIT: f64 = 0.5;
+/// See [`WHEEL_SLIP_LIMIT`] [s].
+pub const WHEEL_HOLD_S: f64 = 0.2;
 
 /// How a held-steering test is run and judged.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -91,6 +106,21 @@ pub struct Held {
     /// the simulation diverged); `None` when it ran its full length.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stop: Option<StopReason>,
+    /// When the stop was first seen (a wheel first beyond the slip limit, the speed lost),
+    /// from the moment the steering reached δ [s]; negative while it was still rising.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop_after_raise_s: Option<f64>,
+    /// The wheels that locked or spun (FL, FR, RL, RR), for a stop at the wheels.
+    #[serde(default)]
+    pub stop_wheels: [bool; 4],
+    /// The largest a_y cosβ from the start of the rise to the end of the test [m/s²]: the
+    /// turn the car held before it left, for a test that ended early; `None` when the
+    /// steering never rose.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_ay_vf_mps2: Option<f64>,
+    /// The time the steering took to rise [s].
+    #[serde(default)]
+    pub raise_s: f64,
     /// The mean slip angle of the front and of the rear tires at the last sample [rad], for a
     /// model that reports them (`alpha_FL_rad` … `alpha_RR_rad` among its signals).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -126,6 +156,12 @@ struct HeldDriver<'a> {
     beta: (f64, f64),
     /// The largest kinematic yaw error over the window [rad/s].
     yaw_err: f64,
+    /// The largest a_y cosβ since the steering began to rise.
+    peak_ay: f64,
+    /// The first sample of the current stretch with a wheel beyond the slip limit, and the
+    /// wheels beyond it in that stretch.
+    sliding_since: Option<u64>,
+    sliding: [bool; 4],
 }
 
 /// How the test ended: settled, kept its speed, last sample.
@@ -134,6 +170,38 @@ struct HeldEnd {
     kept: bool,
     last: Observation,
     stop: Option<StopReason>,
+    /// The sample the stop was first seen at.
+    stop_at: Option<u64>,
+    wheels: [bool; 4],
+}
+
+impl HeldDriver<'_> {
+    /// Watches the wheels' slip as the run's settle does: `Some` when a wheel has stayed
+    /// beyond the slip limit for [`WHEEL_HOLD_S`]: the reason, the first such sample and the
+    /// wheels.
+    fn watch_wheels(&mut self, o: &Observation) -> Option<(StopReason, u64, [bool; 4])> {
+        let beyond = o.slip.map(|k| k.abs() > WHEEL_SLIP_LIMIT);
+        if !o.active || !beyond.iter().any(|&w| w) {
+            self.sliding_since = None;
+            self.sliding = [false; 4];
+            return None;
+        }
+        let since = *self.sliding_since.get_or_insert(o.i);
+        for (w, b) in self.sliding.iter_mut().zip(beyond) {
+            *w |= b;
+        }
+        let hold = self.s.steps(WHEEL_HOLD_S).max(1);
+        if o.i - since < hold {
+            return None;
+        }
+        let locked = (0..4).any(|k| self.sliding[k] && o.slip[k] < 0.0);
+        let reason = if locked {
+            StopReason::BrakeLimit
+        } else {
+            StopReason::TractionLimit
+        };
+        Some((reason, since, self.sliding))
+    }
 }
 
 impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
@@ -155,8 +223,20 @@ impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
                 kept,
                 last: *o,
                 stop: (!kept).then_some(StopReason::SpeedLost),
+                stop_at: (!kept).then_some(o.i),
+                wheels: [false; 4],
             })
         };
+        if let Some((reason, since, wheels)) = self.watch_wheels(o) {
+            return Control::Done(HeldEnd {
+                settled: self.start.is_some(),
+                kept: false,
+                last: *o,
+                stop: Some(reason),
+                stop_at: Some(since),
+                wheels,
+            });
+        }
         if o.active && o.speed_err.abs() > s.stop.speed_loss_mps {
             return end(self.start.is_some(), false);
         }
@@ -171,6 +251,7 @@ impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
             return Control::Steer(0.0);
         };
         let t = (o.i - start) as f64 * s.dt_s;
+        self.peak_ay = self.peak_ay.max(o.ay_vf);
         let total = self.spec.raise_s + self.spec.hold_s;
         if t >= total - self.spec.window_s {
             let beta = libm::atan(o.q);
@@ -195,6 +276,8 @@ impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
             kept: false,
             last: *last,
             stop: Some(reason),
+            stop_at: Some(last.i),
+            wheels: [false; 4],
         }
     }
 }
@@ -224,6 +307,9 @@ pub fn held_steering<M: VehicleModel>(
         ay: (f64::INFINITY, f64::NEG_INFINITY),
         beta: (f64::INFINITY, f64::NEG_INFINITY),
         yaw_err: 0.0,
+        peak_ay: f64::NEG_INFINITY,
+        sliding_since: None,
+        sliding: [false; 4],
     };
     let end = drive(&mut plant, &mut d, &cx, None);
     let (ay_range, beta_range) = (d.ay.1 - d.ay.0, d.beta.1 - d.beta.0);
@@ -244,6 +330,13 @@ pub fn held_steering<M: VehicleModel>(
         yaw_err_radps: d.yaw_err,
         steps: plant.model_steps,
         stop: end.stop,
+        stop_after_raise_s: match (d.start, end.stop_at) {
+            (Some(start), Some(at)) => Some((at as f64 - start as f64) * s.dt_s - spec.raise_s),
+            _ => None,
+        },
+        stop_wheels: end.wheels,
+        peak_ay_vf_mps2: d.peak_ay.is_finite().then_some(d.peak_ay),
+        raise_s: spec.raise_s,
         alpha_rad: axle_slip_angles(&plant.model),
     }
 }
