@@ -350,6 +350,25 @@ fn a_detached_stable_branch_is_found_and_named() {
     assert!(d.ay_vf_mps2 > 4.0 * limit, "{d:?}");
     let [front, rear] = d.alpha_rad.expect("slip angles");
     assert!(front > 0.0 && rear > 0.0, "{front} {rear}");
+    // The run itself finds the same branch: a sweep with search.detached_scan records it in
+    // gggv.json (the limit unchanged, the scan's holds in the steps), and a single run
+    // (`gggv run`, the page's inspector) looks for it without the setting.
+    let mut scanning = setup.clone();
+    scanning.maneuver.search.detached_scan = true;
+    let scanned = sweep::run_setup(&scanning, &sweep::Hooks::default()).unwrap();
+    let s = &scanned.runs[0];
+    assert_eq!(s.ay_vf_mps2, r.ay_vf_mps2);
+    assert!(s.steps > r.steps);
+    assert_eq!(s.limit.as_ref().unwrap().detached, Some(d));
+    let json = gggv::export::to_json(&scanned);
+    assert!(json.contains("\"detached\""));
+    let back = gggv::export::from_json(&json, "gggv.json").unwrap();
+    assert_eq!(back.runs[0].limit.as_ref().unwrap().detached, Some(d));
+    let (single, _) = sweep::run_single(&setup, &r.target).unwrap();
+    assert_eq!(single.steps, r.steps);
+    assert_eq!(single.limit.as_ref().unwrap().detached, Some(d));
+    // Without the setting a sweep's runs carry none.
+    assert_eq!(r.limit.as_ref().unwrap().detached, None);
 }
 
 /// Held from straight running (δ raised at the run's ramp rate δ̇, held 60 s; the `gggv

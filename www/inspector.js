@@ -74,6 +74,12 @@ function showHolds(m, json) {
   $('hold-why').textContent = explained().hold[1];
   $('hold-summary').textContent = `Here ${summary}.` +
     ' The chart draws each hold\'s a_y·cosβ from its start, numbered as in the table: the steady ones level off, the ones the car left climb away.';
+  const detached = W.detachedWords(json);
+  const note = $('hold-detached');
+  note.hidden = detached === undefined;
+  note.textContent = detached === undefined ? '' :
+    `A detached stable branch: ${detached}. The car holds it only when steered into it quickly; ` +
+    'steered slowly, as a planner assumes, it leaves the branch that grows from straight running at the fold above, so the limit stays that fold.';
   try {
     const drawn = JSON.parse(W.drawHolds($('chart-holds'), m.holds, holdsOptions(m.result)));
     app.mappings.holds = drawn;

@@ -52,7 +52,7 @@ pub const AY_SHARE: f64 = 0.01;
 const PEAK_SCAN: [f64; 3] = [0.9, 1.0, 1.1];
 
 /// The holds that look for a detached stable branch, in multiples of the largest steady δ.
-pub const DETACHED_SCAN: [f64; 3] = [2.0, 5.0, 10.0];
+pub use crate::maneuver::detached::SCAN as DETACHED_SCAN;
 
 /// One held test a run's check needs: which run, which δ, in which role.
 #[derive(Clone, Copy, Debug)]
@@ -76,16 +76,7 @@ enum Role {
 }
 
 /// A stable branch above the limit that the car reaches only when steered quickly.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct Detached {
-    /// The smallest and the largest of the scan's δ that held it [rad].
-    pub delta_rad: [f64; 2],
-    /// Its largest steady a_y cosβ [m/s²].
-    pub ay_vf_mps2: f64,
-    /// The mean front and rear slip angles in that state [rad], where the model reports
-    /// them.
-    pub alpha_rad: Option<[f64; 2]>,
-}
+pub use crate::maneuver::DetachedBranch as Detached;
 
 /// The check of one run.
 #[derive(Clone, Debug, Serialize)]
@@ -123,9 +114,11 @@ fn tasks(run: usize, r: &RunResult, detached: bool) -> Vec<Task> {
         .into_iter()
         .flatten()
         .chain(
-            lo.filter(|_| detached)
+            crate::maneuver::detached::scan_deltas(limit)
+                .filter(|_| detached)
                 .into_iter()
-                .flat_map(|d| DETACHED_SCAN.iter().map(move |k| (Role::Detached, k * d))),
+                .flatten()
+                .map(|d| (Role::Detached, d)),
         )
         .map(|(role, delta_rad)| Task {
             run,
@@ -182,7 +175,7 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
     let mut problems = Vec::new();
     let mut steady_ay = None;
     let mut hi = None;
-    let mut detached: Option<Detached> = None;
+    let mut scan = Vec::new();
     for (t, h) in done {
         match t.role {
             Role::Steady if !h.steady => problems.push(match h.stop {
@@ -207,19 +200,7 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
                 steady_ay = Some(steady_ay.map_or(h.ay_vf_mps2, |a: f64| a.max(h.ay_vf_mps2)));
             }
             Role::Scan => {}
-            Role::Detached if h.steady && h.ay_vf_mps2 > (1.0 + AY_SHARE) * reported => {
-                let d = detached.get_or_insert(Detached {
-                    delta_rad: [t.delta_rad; 2],
-                    ay_vf_mps2: h.ay_vf_mps2,
-                    alpha_rad: h.alpha_rad,
-                });
-                d.delta_rad = [d.delta_rad[0].min(t.delta_rad), d.delta_rad[1].max(t.delta_rad)];
-                if h.ay_vf_mps2 > d.ay_vf_mps2 {
-                    d.ay_vf_mps2 = h.ay_vf_mps2;
-                    d.alpha_rad = h.alpha_rad;
-                }
-            }
-            Role::Detached => {}
+            Role::Detached => scan.push(*h),
         }
     }
     // Above the largest steady δ the branch has ended: a steady hold there is another state
@@ -257,7 +238,7 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
         held_ay_vf_mps2: steady_ay,
         difference,
         holds: done.iter().map(|(_, h)| *h).collect(),
-        detached,
+        detached: crate::maneuver::detached::branch_of(reported, &scan),
     }
 }
 
@@ -285,7 +266,7 @@ pub fn verify(
             let r = &result.runs[t.run];
             // The detached scan steers quickly (4 s), the others at most at the ramp's rate.
             let spec = match t.role {
-                Role::Detached => *spec,
+                Role::Detached => crate::maneuver::detached::spec(),
                 _ => spec.at_rate(t.delta_rad, r.delta_rate_radps),
             };
             let h = model.held(&result.setup, &r.target, &spec, t.delta_rad);

@@ -23,6 +23,7 @@ mod filters;
 mod fold;
 mod gain;
 mod held;
+pub mod detached;
 mod hold;
 mod phases;
 mod pid;
@@ -39,6 +40,7 @@ use std::sync::atomic::AtomicBool;
 use serde::{Deserialize, Serialize};
 
 pub use filters::MovingMean;
+pub use detached::DetachedBranch;
 pub use held::{held_steering, Held, HeldSpec};
 pub use hold::{HoldTest, Verdict};
 pub use pid::SpeedPid;
@@ -268,6 +270,11 @@ pub struct LimitDetail {
     /// The held-steering tests, in the order they were made.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub holds: Vec<HoldTest>,
+    /// A stable branch with more grip than the limit, detached from the one that grows from
+    /// straight running, where the run looked for one (`search.detached_scan`) and found it
+    /// ([`detached`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub detached: Option<DetachedBranch>,
 }
 
 /// The outcome of one run.

@@ -116,6 +116,7 @@ fn after_ramp<M: VehicleModel>(
         bracket_rad: None,
         fold: None,
         holds: Vec::new(),
+        detached: None,
     };
     if !s.search.enabled || clean || ramp.snaps.is_empty() {
         let status = if e.limit.is_some() {

@@ -349,6 +349,7 @@ impl ManeuverSettings {
                 fold_max_share: 0.08,
                 fit_rel_tol: 0.003,
                 verified_share: 0.005,
+                detached_scan: false,
             },
             integration: IntegrationSettings {
                 substep_margin: 0.0,

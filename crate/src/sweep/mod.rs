@@ -292,7 +292,9 @@ impl PreparedModel {
         setup.model_params()?.build(setup.grid.mu_axles, Prepare)
     }
 
-    /// Runs one target on a fresh copy of the model (static dispatch inside the run).
+    /// Runs one target on a fresh copy of the model (static dispatch inside the run); with
+    /// `search.detached_scan`, a limit of the stability search is then scanned for a detached
+    /// stable branch ([`PreparedModel::detached_scan`]), whose holds count in the run's steps.
     pub fn run_target(
         &self,
         setup: &Setup,
@@ -300,7 +302,51 @@ impl PreparedModel {
         record: Option<&mut TimeSeries>,
         cancel: Option<&AtomicBool>,
     ) -> RunResult {
-        self.0.run_target(setup, target, record, cancel)
+        let mut r = self.0.run_target(setup, target, record, cancel);
+        let cancelled = cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
+        if setup.maneuver.search.detached_scan && !cancelled {
+            if let Some((found, steps)) = self.detached_scan(setup, &r) {
+                r.steps += steps;
+                if let Some(l) = r.limit.as_mut() {
+                    l.detached = found;
+                }
+            }
+        }
+        r
+    }
+
+    /// For a single run shown alone (`gggv run`, the page's inspector): looks for a detached
+    /// stable branch of `r` and records it in its limit, unless its setup's own scan
+    /// (`search.detached_scan`) already looked. The scan's steps are not added: the run stays
+    /// the one the sweep makes.
+    pub fn look_for_detached(&self, setup: &Setup, r: &mut RunResult) {
+        if setup.maneuver.search.detached_scan {
+            return;
+        }
+        if let Some((found, _)) = self.detached_scan(setup, r) {
+            if let Some(l) = r.limit.as_mut() {
+                l.detached = found;
+            }
+        }
+    }
+
+    /// The held tests of [`maneuver::detached`] for run `r` of `setup`: the detached stable
+    /// branch they found, if any, and their model steps; none for a run whose limit is not
+    /// from the stability search.
+    pub fn detached_scan(
+        &self,
+        setup: &Setup,
+        r: &RunResult,
+    ) -> Option<(Option<maneuver::DetachedBranch>, u64)> {
+        let reported = r.ay_vf_mps2.filter(|_| r.status.is_feasible())?;
+        let deltas = maneuver::detached::scan_deltas(r.limit.as_ref()?)?;
+        let spec = maneuver::detached::spec();
+        let holds: Vec<Held> = deltas
+            .iter()
+            .map(|&d| self.held(setup, &r.target, &spec, d))
+            .collect();
+        let steps = holds.iter().map(|h| h.steps).sum();
+        Some((maneuver::detached::branch_of(reported, &holds), steps))
     }
 
     /// A held-steering test of δ = `delta_rad` from straight running at `target`
@@ -360,7 +406,8 @@ pub fn run_single(setup: &Setup, target: &Target) -> Result<(RunResult, TimeSeri
     }
     let model = PreparedModel::new(setup)?;
     let mut ts = TimeSeries::default();
-    let result = model.run_target(setup, target, Some(&mut ts), None);
+    let mut result = model.run_target(setup, target, Some(&mut ts), None);
+    model.look_for_detached(setup, &mut result);
     Ok((result, ts))
 }
 

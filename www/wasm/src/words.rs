@@ -80,6 +80,16 @@ pub fn hold_summary(result_json: &str) -> Result<Option<String>, JsError> {
     Ok(parse_result(result_json)?.hold_summary())
 }
 
+/// The detached stable branch of a run result (JSON) in words
+/// ([`gggv::maneuver::detached::words`]); `null` for a run without one.
+#[wasm_bindgen(js_name = detachedWords)]
+pub fn detached_words(result_json: &str) -> Result<Option<String>, JsError> {
+    Ok(parse_result(result_json)?
+        .limit
+        .and_then(|l| l.detached)
+        .map(|d| gggv::maneuver::detached::words(&d)))
+}
+
 /// The held-steering tests of a run result (JSON) as a table, `{columns, rows}` as JSON
 /// ([`RunResult::hold_cells`]); no rows for a run without a search.
 #[wasm_bindgen(js_name = holdRows)]

@@ -85,6 +85,13 @@ pub(crate) struct Common {
     /// axles (default), front or rear (the other axle keeps its grip).
     #[arg(long, value_name = "AXLES")]
     pub(crate) mu_axles: Option<AxlesArg>,
+    /// After each limit from the stability search, also look for a stable branch detached
+    /// from the one that grows from straight running: hold 2, 5 and 10 times the largest
+    /// steady δ, raised in 4 s, and record a steady state more than 1 % above the limit
+    /// (gggv.json's limit.detached; three more 64 s holds per searched run). The same as
+    /// --set maneuver.search.detached_scan=true.
+    #[arg(long)]
+    pub(crate) detached: bool,
     /// Output directory (created if missing).
     #[arg(long, value_name = "DIR")]
     pub(crate) out: PathBuf,
@@ -254,7 +261,12 @@ pub(crate) fn options(c: &Common) -> Result<Options, String> {
         rear_drive_share: c.cdiff,
         brake_front_share: c.brake_balance,
         mu_axles: c.mu_axles.map(FrictionAxles::from),
-        sets: c.sets.clone(),
+        sets: c
+            .detached
+            .then(|| "maneuver.search.detached_scan=true".to_string())
+            .into_iter()
+            .chain(c.sets.iter().cloned())
+            .collect(),
         ..Options::default()
     })
 }

@@ -70,6 +70,12 @@ pub(crate) fn print_run(r: &RunResult) {
     if let Some([d, a]) = l.fold {
         println!("  fold fitted to the steady holds: δ_f = {d} rad, a_y cosβ = {a} m/s²");
     }
+    if let Some(d) = &l.detached {
+        println!(
+            "  detached stable branch (not the limit: the car reaches it only when steered quickly): {}",
+            gggv::maneuver::detached::words(d)
+        );
+    }
     println!("  hold tests (written to holds.csv, column hold):");
     let c = &HOLD_COLUMNS;
     println!(

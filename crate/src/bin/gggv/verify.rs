@@ -17,8 +17,9 @@ pub struct VerifyArgs {
     threads: Option<usize>,
     /// Also look for a stable branch detached from the one that grows from straight running:
     /// each fold's run is held at 2, 5 and 10 times its largest steady δ, raised in 4 s. Found
-    /// branches are listed after the table and in verify.csv's detached_* columns; they do
-    /// not make a check disagree (three more 64 s holds per oversteer run).
+    /// branches are listed after the table, in verify.csv's detached_* columns and in the
+    /// runs' limit.detached of the gggv.json; they do not make a check disagree (three more
+    /// 64 s holds per oversteer run).
     #[arg(long)]
     detached: bool,
 }
@@ -106,6 +107,23 @@ pub fn command(a: VerifyArgs) -> Result<bool, String> {
                 c.reported_ay_vf_mps2
             );
         }
+    }
+    if !found.is_empty() {
+        // gggv.json records each found branch with its run (`limit.detached`), as a sweep
+        // with `search.detached_scan` does; the limits and everything else stay as they were.
+        let mut recorded = result.clone();
+        for (c, d) in &found {
+            if let Some(l) = recorded.runs[c.run].limit.as_mut() {
+                l.detached = Some(*d);
+            }
+        }
+        std::fs::write(&path, export::to_json(&recorded))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        println!(
+            "recorded the {} detached branches in {} (limit.detached of their runs)",
+            found.len(),
+            path.display()
+        );
     }
     let bad = checks.iter().filter(|c| !c.agrees).count();
     let out = dir.join("verify.csv");

@@ -305,6 +305,12 @@ settings_group! {
         /// until its other stop rules end it.
         #[field("Fold taken only with a steady hold within the share below it", "–", old = "hold.verified_share")]
         pub verified_share: f64,
+        /// After a limit from the search, also hold 2, 5 and 10 times its largest steady δ,
+        /// raised in 4 s from straight running, and record a steady state more than 1 % above
+        /// the limit: a stable branch detached from the one that grows from straight running
+        /// (three more 64 s holds per searched run; the limit does not change).
+        #[field("Also look for a detached stable branch above the fold", "")]
+        pub detached_scan: bool,
     }
 }
 
