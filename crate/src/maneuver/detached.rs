@@ -68,7 +68,10 @@ pub fn branch_of(reported: f64, holds: &[Held]) -> Option<DetachedBranch> {
             ay_vf_mps2: h.ay_vf_mps2,
             alpha_rad: h.alpha_rad,
         });
-        d.delta_rad = [d.delta_rad[0].min(h.delta_rad), d.delta_rad[1].max(h.delta_rad)];
+        d.delta_rad = [
+            d.delta_rad[0].min(h.delta_rad),
+            d.delta_rad[1].max(h.delta_rad),
+        ];
         if h.ay_vf_mps2 > d.ay_vf_mps2 {
             d.ay_vf_mps2 = h.ay_vf_mps2;
             d.alpha_rad = h.alpha_rad;
@@ -138,6 +141,10 @@ mod tests {
         assert_eq!(d.delta_rad, [0.02, 0.05]);
         assert_eq!(d.ay_vf_mps2, 14.0);
         assert_eq!(d.alpha_rad, Some([-0.1, -0.01]));
-        assert!(words(&d).contains("δ = 0.0200 … 0.0500 rad"), "{}", words(&d));
+        assert!(
+            words(&d).contains("δ = 0.0200 … 0.0500 rad"),
+            "{}",
+            words(&d)
+        );
     }
 }

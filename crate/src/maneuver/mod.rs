@@ -18,12 +18,12 @@
 //! model ([`plant::Plant`]) and hands each sample to the current phase. A run keeps no state
 //! outside this function, so runs never influence each other.
 
+pub mod detached;
 mod drive;
 mod filters;
 mod fold;
 mod gain;
 mod held;
-pub mod detached;
 mod hold;
 mod phases;
 mod pid;
@@ -39,8 +39,8 @@ use std::sync::atomic::AtomicBool;
 
 use serde::{Deserialize, Serialize};
 
-pub use filters::MovingMean;
 pub use detached::DetachedBranch;
+pub use filters::MovingMean;
 pub use held::{held_steering, Held, HeldSpec};
 pub use hold::{HoldTest, Verdict};
 pub use pid::SpeedPid;

@@ -347,9 +347,7 @@ impl SweepJob {
         let mut ts = gggv::maneuver::TimeSeries::default();
         let prepared = &self.shared.prepared;
         let mut r = task.run_on(prepared, Some(&mut ts), None);
-        prepared
-            .model()
-            .look_for_detached(prepared.setup(), &mut r);
+        prepared.model().look_for_detached(prepared.setup(), &mut r);
         Ok(records::series(&r, &ts))
     }
 }
