@@ -484,13 +484,13 @@ fn a_limit_with_a_locked_wheel_is_not_confirmed() {
     );
 }
 
-/// Open defect (the stability search, not `gggv verify`): the search takes a hold whose
-/// braked inner front wheel locked for a steady one, so at v = 30 m/s, g̃ = 19.6 m/s²,
-/// a_x = −18 m/s² it reports a_y cosβ = 23.66 m/s², a state with the front-left wheel sliding,
-/// where the car holds at least 28.09 m/s² with every wheel rolling (see
-/// [`a_limit_with_a_locked_wheel_is_not_confirmed`]).
+/// The stability search watches the wheels: a hold whose braked inner front wheel locks is
+/// leaving, and one whose wheel slip still creeps is not steady. At v = 30 m/s, g̃ = 19.6
+/// m/s², a_x = −18 m/s² the search took a hold whose front-left wheel had locked for steady
+/// and reported a_y cosβ = 23.66 m/s², a state with that wheel sliding, where the car holds
+/// 28.09 m/s² with every wheel rolling (see [`a_limit_with_a_locked_wheel_is_not_confirmed`]);
+/// now the limit lies at or above the rolling state (28.35).
 #[test]
-#[ignore = "open defect: the stability search counts a hold with a locked wheel as steady"]
 fn the_limit_is_not_a_state_with_a_locked_wheel() {
     let t = target(30.0, 19.6, -18.0);
     let setup = Setup::from_text("{}", "test", Some("ocd-mf-simple"), None).unwrap();

@@ -5,7 +5,7 @@
 //! loop with the runs, none of the search's rules.
 //!
 //! A wheel that locks or spins ends the test, as it ends a run's settle: slip ω r / v_x − 1
-//! beyond ±[`WHEEL_SLIP_LIMIT`] for [`WHEEL_HOLD_S`]. The state the car slides into then can
+//! beyond ±0.5 for 0.2 s ([`super::wheels`]). The state the car slides into then can
 //! be as still as a steady turn (ocd-mf-simple, v = 50 m/s, g̃ = 19.6 m/s², a_x = −26 m/s²,
 //! δ = 0.012468 rad: the braked inner front wheel's slip creeps from −0.042 to −0.063 over
 //! the 17 s the car holds a_y cosβ = 22.84 m/s², then it locks, and the car settles at
@@ -18,14 +18,9 @@ use serde::{Deserialize, Serialize};
 use super::drive::{drive, Control, Ctx, Driver};
 use super::plant::{Observation, Plant};
 use super::search::ay_corr;
+use super::wheels::{WheelWatch, WHEEL_HOLD_S};
 use super::{DriveSettings, ManeuverSettings, Phase, StopReason, Target};
 use crate::model::VehicleModel;
-
-/// A wheel whose slip stays beyond ± this [`WHEEL_HOLD_S`] long is locked (braking) or
-/// spinning (drive): the run's settle uses the same two numbers (`phases.rs`).
-pub const WHEEL_SLIP_LIMIT: f64 = 0.5;
-/// See [`WHEEL_SLIP_LIMIT`] [s].
-pub const WHEEL_HOLD_S: f64 = 0.2;
 
 /// How a held-steering test is run and judged.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -158,10 +153,8 @@ struct HeldDriver<'a> {
     yaw_err: f64,
     /// The largest a_y cosβ since the steering began to rise.
     peak_ay: f64,
-    /// The first sample of the current stretch with a wheel beyond the slip limit, and the
-    /// wheels beyond it in that stretch.
-    sliding_since: Option<u64>,
-    sliding: [bool; 4],
+    /// Locked or spinning wheels ([`super::wheels`]).
+    wheels: WheelWatch,
 }
 
 /// How the test ended: settled, kept its speed, last sample.
@@ -173,35 +166,6 @@ struct HeldEnd {
     /// The sample the stop was first seen at.
     stop_at: Option<u64>,
     wheels: [bool; 4],
-}
-
-impl HeldDriver<'_> {
-    /// Watches the wheels' slip as the run's settle does: `Some` when a wheel has stayed
-    /// beyond the slip limit for [`WHEEL_HOLD_S`]: the reason, the first such sample and the
-    /// wheels.
-    fn watch_wheels(&mut self, o: &Observation) -> Option<(StopReason, u64, [bool; 4])> {
-        let beyond = o.slip.map(|k| k.abs() > WHEEL_SLIP_LIMIT);
-        if !o.active || !beyond.iter().any(|&w| w) {
-            self.sliding_since = None;
-            self.sliding = [false; 4];
-            return None;
-        }
-        let since = *self.sliding_since.get_or_insert(o.i);
-        for (w, b) in self.sliding.iter_mut().zip(beyond) {
-            *w |= b;
-        }
-        let hold = self.s.steps(WHEEL_HOLD_S).max(1);
-        if o.i - since < hold {
-            return None;
-        }
-        let locked = (0..4).any(|k| self.sliding[k] && o.slip[k] < 0.0);
-        let reason = if locked {
-            StopReason::BrakeLimit
-        } else {
-            StopReason::TractionLimit
-        };
-        Some((reason, since, self.sliding))
-    }
 }
 
 impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
@@ -227,7 +191,7 @@ impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
                 wheels: [false; 4],
             })
         };
-        if let Some((reason, since, wheels)) = self.watch_wheels(o) {
+        if let Some((reason, since, wheels)) = self.wheels.watch(o, s.steps(WHEEL_HOLD_S).max(1)) {
             return Control::Done(HeldEnd {
                 settled: self.start.is_some(),
                 kept: false,
@@ -308,8 +272,7 @@ pub fn held_steering<M: VehicleModel>(
         beta: (f64::INFINITY, f64::NEG_INFINITY),
         yaw_err: 0.0,
         peak_ay: f64::NEG_INFINITY,
-        sliding_since: None,
-        sliding: [false; 4],
+        wheels: WheelWatch::default(),
     };
     let end = drive(&mut plant, &mut d, &cx, None);
     let (ay_range, beta_range) = (d.ay.1 - d.ay.0, d.beta.1 - d.beta.0);

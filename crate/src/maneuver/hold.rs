@@ -14,6 +14,15 @@
 //! its motion has stopped and decays: the last changes and their geometric remainder below
 //! tolerance, and the fitted dominant mode below 1 (a pause in a slow S-shaped climb is not a
 //! steady state).
+//!
+//! The wheels are part of the state: a hold is steady only when each wheel's slip has
+//! stopped moving too (within [`SLIP_TOL`] per block, or decaying to an agreed endpoint), and
+//! a wheel that locks or spins ([`super::wheels`]) makes it leaving. Near a fold under braking
+//! the slip of the braked inner front wheel can creep towards its force peak for many seconds
+//! while a_y cosβ and β are still to 1e-3, then the wheel locks and the car slides into a
+//! state of a tenth of the grip (ocd-mf-simple, v = 50 m/s, g̃ = 19.6 m/s², a_x = −26 m/s²,
+//! δ = 0.012468 rad: the slip creeps −0.056 → −0.061 over a 6.5 s hold, the wheel locks 17.6 s
+//! after the steering reached δ).
 
 use serde::{Deserialize, Serialize};
 
@@ -21,6 +30,7 @@ use super::drive::{Control, Ctx, Driver};
 use super::plant::{Observation, Plant};
 use super::search::ay_corr;
 use super::steady::Trend;
+use super::wheels::{WheelWatch, WHEEL_HOLD_S};
 use super::{Phase, StopReason};
 use crate::model::VehicleModel;
 
@@ -102,6 +112,10 @@ pub(super) const STALL_TOLS: f64 = 0.25;
 /// by a share of that rest; bounding the rest bounds the error.
 pub(super) const ENDPOINT_TOLS: f64 = 10.0;
 
+/// Steady tolerance of a wheel's slip ω r / v_x − 1 per block (its last change and the rest
+/// of its motion): a slip that creeps steadily has no rest and is never steady.
+pub(super) const SLIP_TOL: f64 = 1e-4;
+
 /// The endpoints ([`Trend::endpoint`]) of a signal's last [`ENDPOINT_BLOCKS`] blocks.
 #[derive(Clone, Copy, Debug, Default)]
 struct Endpoints {
@@ -154,6 +168,12 @@ pub(super) struct Hold<'a> {
     e_ay: Endpoints,
     e_beta: Endpoints,
     e_yaw: Endpoints,
+    /// Each wheel's slip, for a model that reports wheel speeds.
+    t_slip: [Trend; 4],
+    e_slip: [Endpoints; 4],
+    /// Locked or spinning wheels.
+    wheels: WheelWatch,
+    wheel_hold: u64,
     /// Whether the hold starts from a steady state (the end of a steady hold).
     from_steady: bool,
     /// Blocks in a row whose motion stopped slowing down ([`Hold::stalls`]).
@@ -204,6 +224,10 @@ impl<'a> Hold<'a> {
             e_ay: Endpoints::default(),
             e_beta: Endpoints::default(),
             e_yaw: Endpoints::default(),
+            t_slip: [Trend::new(block); 4],
+            e_slip: [Endpoints::default(); 4],
+            wheels: WheelWatch::default(),
+            wheel_hold: s.steps(WHEEL_HOLD_S).max(1),
             from_steady,
             stalled: 0,
             growth: 0,
@@ -329,13 +353,19 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
             || self.a_peak - o.ay_vf > h.leave_ay_share * self.a_peak.abs().max(1.0)
             || o.ay_vf - a0 > a0.abs().max(1.0)
             || (o.active && o.speed_err.abs() > s.stop.speed_loss_mps);
-        if far {
+        if far || self.wheels.watch(o, self.wheel_hold).is_some() {
             return done(Verdict::Leaving);
         }
         let k = self.k;
+        let wheels_known = o.slip.iter().all(|x| x.is_finite());
         if k >= self.n_move {
             self.t_beta.push(beta);
             self.t_yaw.push(o.out.yaw_rate_radps);
+            if wheels_known {
+                for (t, x) in self.t_slip.iter_mut().zip(o.slip) {
+                    t.push(x);
+                }
+            }
             if self.t_ay.push(o.ay_vf) {
                 if self.t_ay.ready() {
                     let d = self.t_ay.changes().1.abs();
@@ -346,6 +376,17 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 self.e_ay.push(self.t_ay.endpoint());
                 self.e_beta.push(self.t_beta.endpoint());
                 self.e_yaw.push(self.t_yaw.endpoint());
+                for (e, t) in self.e_slip.iter_mut().zip(&self.t_slip) {
+                    e.push(t.endpoint());
+                }
+                // Each wheel's slip at rest, or decaying to an agreed endpoint.
+                let slip_at_rest = !wheels_known || self.t_slip.iter().all(|t| t.steady(SLIP_TOL));
+                let slip_settles = slip_at_rest
+                    || self
+                        .t_slip
+                        .iter()
+                        .zip(&self.e_slip)
+                        .all(|(t, e)| t.steady(SLIP_TOL) || e.agreed(t, SLIP_TOL).is_some());
                 // The yaw rate must stop moving as a_y does: ψ̇ = a_y / v at steady state.
                 let yaw_tol = h.ay_tol_mps2 / o.v.max(1.0);
                 let clean = self.t_ay.spread() < 2.0 * h.ay_tol_mps2
@@ -355,7 +396,8 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                     self.t_ay.steady(h.ay_tol_mps2),
                     self.t_beta.steady(h.beta_tol_rad),
                 );
-                if clean && ay_at_rest && beta_at_rest && self.t_yaw.steady(yaw_tol) {
+                if clean && ay_at_rest && beta_at_rest && slip_at_rest && self.t_yaw.steady(yaw_tol)
+                {
                     return done(Verdict::Steady);
                 }
                 // Still moving, but as one decaying mode whose endpoint the last blocks agree
@@ -370,6 +412,7 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                     self.t_yaw.steady(yaw_tol) || self.e_yaw.agreed(&self.t_yaw, yaw_tol).is_some();
                 if clean
                     && yaw_ok
+                    && slip_settles
                     && (ay_at_rest || ay_end.is_some())
                     && (beta_at_rest || beta_end.is_some())
                 {

@@ -33,6 +33,7 @@ mod result;
 mod search;
 mod settings;
 mod steady;
+pub mod wheels;
 pub mod words;
 
 use std::sync::atomic::AtomicBool;

@@ -7,6 +7,7 @@ use super::drive::{Control, Driver};
 use super::gain::{GainStep, GainTest};
 use super::plant::{Observation, Plant, Saved};
 use super::ramp::{Ramp, RampEnd, SNAPSHOT_EVERY_S};
+use super::wheels::{WheelWatch, WHEEL_HOLD_S};
 use super::{ManeuverSettings, Phase, Scoring, Status, StopDetail, StopReason};
 use crate::model::{VehicleModel, WHEELS};
 
@@ -95,11 +96,6 @@ impl Counts {
     }
 }
 
-/// A wheel whose slip ω r / v_x − 1 stays beyond ±[`WHEEL_SLIP_LIMIT`] this long is locked
-/// (braking) or spinning (drive) [s].
-const WHEEL_HOLD_S: f64 = 0.2;
-/// Far past the force peak of any tire (at 0.05–0.25): a wheel there slides.
-const WHEEL_SLIP_LIMIT: f64 = 0.5;
 /// Length of the settle check with the torque held fixed [s].
 const CHECK_S: f64 = 2.0;
 /// An a_x oscillation smaller than this [m/s², peak to peak] at the end of the check has
@@ -159,39 +155,6 @@ struct Check {
     torque: f64,
     early: (f64, f64),
     late: (f64, f64),
-}
-
-/// Locked or spinning wheels, and since when.
-#[derive(Clone, Copy, Debug, Default)]
-struct WheelWatch {
-    since: Option<u64>,
-    wheels: [bool; 4],
-}
-
-impl WheelWatch {
-    /// Watches one sample; `Some` when a wheel has been locked or spinning for `hold`
-    /// samples: the reason, the first such sample and the wheels.
-    fn watch(&mut self, o: &Observation, hold: u64) -> Option<(StopReason, u64, [bool; 4])> {
-        let sliding = o.slip.map(|k| k.abs() > WHEEL_SLIP_LIMIT);
-        if !o.active || !sliding.iter().any(|&w| w) {
-            self.since = None;
-            return None;
-        }
-        let since = *self.since.get_or_insert(o.i);
-        for (w, s) in self.wheels.iter_mut().zip(sliding) {
-            *w |= s;
-        }
-        if o.i - since < hold {
-            return None;
-        }
-        let locked = (0..4).any(|i| self.wheels[i] && o.slip[i] < 0.0);
-        let reason = if locked {
-            StopReason::BrakeLimit
-        } else {
-            StopReason::TractionLimit
-        };
-        Some((reason, since, self.wheels))
-    }
 }
 
 /// The run's phases in order, as one [`Driver`].
