@@ -504,3 +504,33 @@ fn the_limit_is_not_a_state_with_a_locked_wheel() {
         rolling.ay_vf_mps2
     );
 }
+
+/// A traction limit: ocd-mf-simple at v = 50 m/s, g̃ = 19.6 m/s², a_x = 20 m/s². The
+/// differential splits the drive torque evenly, so the unloaded inner rear wheel sets the
+/// limit: the run reports a_y cosβ = 5.742 m/s² at the largest steady δ = 0.0111597 rad,
+/// where the search's hold stays at rest with that wheel's slip at 0.062, on its force peak.
+/// Raised there from straight running at the run's δ̇ (1.94e-3 rad/s), the speed loop's lag
+/// adds torque and the rear-left wheel spins 1.1 s after the steering reached δ; at δ =
+/// 0.01113 rad the car holds 5.7225 m/s² (0.35 % below) for 60 s with every wheel rolling. So
+/// `gggv verify` confirms the value by its margin hold (0.5 % below on the search's holds)
+/// and says the limit is a force limit, naming the wheel.
+#[test]
+fn a_traction_limit_is_confirmed_just_below_and_named() {
+    let t = target(50.0, 19.6, 20.0);
+    let rate = 1.9401175e-3;
+    let (r, c) = verify_one(&t);
+    let reported = r.ay_vf_mps2.unwrap();
+    assert!((reported / 5.7424 - 1.0).abs() < 0.01, "{reported}");
+    let at = held_mf_simple(&t, 0.0111597, rate);
+    assert_eq!(at.stop, Some(StopReason::TractionLimit), "{at:?}");
+    assert_eq!(at.stop_wheels, [false, false, true, false], "{at:?}");
+    let below = held_mf_simple(&t, 0.01113, rate);
+    assert!(below.steady && below.stop.is_none(), "{below:?}");
+    let d = below.ay_vf_mps2 / reported - 1.0;
+    assert!(d < 0.0 && d > -0.005, "{d}");
+    assert!(c.agrees, "{}", c.verdict);
+    assert!(c.verdict.contains("at a force limit"), "{}", c.verdict);
+    assert!(c.verdict.contains("rear-left wheel spins"), "{}", c.verdict);
+    let held = c.held_ay_vf_mps2.unwrap();
+    assert!(held < reported && held > (1.0 - 0.01) * reported, "{c:?}");
+}

@@ -25,6 +25,19 @@
 //!   the largest steady δ, less [`AY_SHARE`]; a steady state of much less grip there is
 //!   another state the car jumped to), and the steady a_y cosβ must be within [`AY_SHARE`]
 //!   of the reported one;
+//!   where the held test at the largest steady δ cannot confirm the state itself (a wheel
+//!   locks or spins, or it does not settle within the hold), a margin hold at the δ where
+//!   the search's steady holds put a_y cosβ [`MARGIN_SHARE`] below the reported must be
+//!   steady, with no wheel gone, within [`AY_SHARE`]: the check then agrees and says why the
+//!   limit's own state was not confirmed. At a force limit the largest steady state sits on
+//!   a wheel's force peak (traction with the inner driven wheel carrying the drive torque the
+//!   differential splits evenly; braking with the inner front): a steady equilibrium whose
+//!   basin shrinks to nothing at the peak, so the speed loop's lag after a rise from straight
+//!   running tips the wheel over (ocd-mf-simple, v = 50 m/s, g̃ = 19.6 m/s², a_x = 20 m/s²:
+//!   reported 5.7424 m/s² at δ = 0.0111597 rad, where the search's hold stays at rest with
+//!   the inner rear wheel's slip at 0.062; raised at the ramp's rate from straight running,
+//!   that δ spins the wheel, δ = 0.01113 rad holds 5.7225 m/s², 0.35 % below). At a flat
+//!   fold the slow mode's time constant grows as 1/√(δ_f − δ), beyond the hold;
 //! - a limit from the ramp (an understeer peak): a held scan at 0.9, 1 and 1.1 times the
 //!   limit's δ; the largest steady a_y cosβ of the scan must be within [`AY_SHARE`] of the
 //!   reported one.
@@ -73,7 +86,14 @@ enum Role {
     Scan,
     /// A hold far above the fold, raised in 4 s: a detached stable branch?
     Detached,
+    /// Where the held test at the largest steady δ could not confirm the state (a wheel
+    /// locked or spun, or it did not settle within the hold), a hold just below it: at the δ
+    /// where the search's steady holds put a_y cosβ at [`MARGIN_SHARE`] below the reported.
+    Margin,
 }
+
+/// How far below the reported a_y cosβ the margin hold is placed (half of [`AY_SHARE`]).
+pub const MARGIN_SHARE: f64 = 0.005;
 
 /// A stable branch above the limit that the car reaches only when steered quickly.
 pub use crate::maneuver::DetachedBranch as Detached;
@@ -98,6 +118,19 @@ pub struct RunCheck {
     /// A detached stable branch with more grip than the limit, if `detached` looked for one
     /// and found it.
     pub detached: Option<Detached>,
+    /// Where the check agrees by its margin hold: why the limit's own state was not
+    /// confirmed.
+    pub confirmed_below: Option<Below>,
+}
+
+/// Why a held test at the largest steady δ cannot confirm the limit's own state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Below {
+    /// A wheel locked or spun after the rise: the state sits on the wheel's force peak.
+    ForceLimit,
+    /// It did not settle within the hold: the fold's slow mode.
+    FlatFold,
 }
 
 /// The held tests of run `run`, or none for a run that is not feasible; with `detached`,
@@ -176,8 +209,45 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
     let mut steady_ay = None;
     let mut hi = None;
     let mut scan = Vec::new();
+    let margin = done
+        .iter()
+        .find(|(t, _)| t.role == Role::Margin)
+        .map(|(t, h)| (t.delta_rad, *h));
+    // Where the margin hold confirms the value, the largest steady δ's problem is the
+    // limit's nature (a wheel on its force peak, a fold too flat to settle within the hold),
+    // said in the verdict, not a disagreement.
+    let confirmed = margin.filter(|(_, h)| {
+        h.steady && h.stop.is_none() && ((h.ay_vf_mps2 - reported) / reported).abs() <= AY_SHARE
+    });
+    let mut notes = Vec::new();
+    let mut below = None;
     for (t, h) in done {
         match t.role {
+            Role::Steady if !h.steady && confirmed.is_some() => {
+                let (d, m) = confirmed.expect("checked");
+                below = Some(if h.stop.is_some() {
+                    Below::ForceLimit
+                } else {
+                    Below::FlatFold
+                });
+                let why = match h.stop {
+                    Some(reason) => format!(
+                        "at a force limit: at δ = {:.6} rad (largest steady) {}",
+                        t.delta_rad,
+                        wheel_stop_words(reason, h, reported)
+                    ),
+                    None => format!(
+                        "at a flat fold: δ = {:.6} rad (largest steady) does not settle within the hold (a_y cosβ moved {:.2e} m/s², β {:.2e} rad over its window)",
+                        t.delta_rad, h.ay_range_mps2, h.beta_range_rad
+                    ),
+                };
+                notes.push(format!(
+                    "{why}; δ = {d:.6} rad, where the search's holds are {} % below the limit, holds a_y cosβ = {:.4} m/s²",
+                    100.0 * MARGIN_SHARE,
+                    m.ay_vf_mps2
+                ));
+                steady_ay = Some(m.ay_vf_mps2);
+            }
             Role::Steady if !h.steady => problems.push(match h.stop {
                 Some(reason) if h.stop_wheels.iter().any(|&w| w) => format!(
                     "δ = {:.6} rad (largest steady) is not held: from straight running {}",
@@ -201,6 +271,19 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
             }
             Role::Scan => {}
             Role::Detached => scan.push(*h),
+            Role::Margin if confirmed.is_none() => problems.push(format!(
+                "the margin hold at δ = {:.6} rad ({} % below the limit on the search's holds) {}",
+                t.delta_rad,
+                100.0 * MARGIN_SHARE,
+                if h.steady {
+                    format!("holds a_y cosβ = {:.4} m/s²", h.ay_vf_mps2)
+                } else if h.stop.is_some() && h.stop_wheels.iter().any(|&w| w) {
+                    "ends at a wheel too".to_string()
+                } else {
+                    "is not steady either".to_string()
+                }
+            )),
+            Role::Margin => {}
         }
     }
     // Above the largest steady δ the branch has ended: a steady hold there is another state
@@ -230,7 +313,10 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
         run,
         agrees: problems.is_empty(),
         verdict: if problems.is_empty() {
-            "agrees".to_string()
+            std::iter::once("agrees".to_string())
+                .chain(notes)
+                .collect::<Vec<_>>()
+                .join(" ")
         } else {
             problems.join("; ")
         },
@@ -239,6 +325,7 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
         difference,
         holds: done.iter().map(|(_, h)| *h).collect(),
         detached: crate::maneuver::detached::branch_of(reported, &scan),
+        confirmed_below: below.filter(|_| problems.is_empty()),
     }
 }
 
@@ -275,19 +362,78 @@ pub fn verify(
             h
         })
         .collect();
-    let mut checks = Vec::new();
-    let mut k = 0;
-    while k < all.len() {
-        let run = all[k].run;
-        let end = all[k..]
-            .iter()
-            .position(|t| t.run != run)
-            .map_or(all.len(), |p| k + p);
-        let done: Vec<(Task, Held)> = (k..end).map(|j| (all[j], held[j])).collect();
-        checks.push(judge(run, &result.runs[run], &done));
-        k = end;
+    let mut groups: Vec<Vec<(Task, Held)>> = Vec::new();
+    for (t, h) in all.iter().zip(held) {
+        match groups.last_mut() {
+            Some(g) if g[0].0.run == t.run => g.push((*t, h)),
+            _ => groups.push(vec![(*t, h)]),
+        }
     }
-    Ok(checks)
+    // The second pass: a margin hold where the largest steady δ could not be confirmed.
+    let margin: Vec<(usize, Task)> = groups
+        .iter()
+        .enumerate()
+        .filter_map(|(g, done)| margin_task(&result.runs[done[0].0.run], done).map(|t| (g, t)))
+        .collect();
+    let total = total + margin.len();
+    let margin_held: Vec<Held> = margin
+        .par_iter()
+        .map(|(_, t)| {
+            let r = &result.runs[t.run];
+            let spec = spec.at_rate(t.delta_rad, r.delta_rate_radps);
+            let h = model.held(&result.setup, &r.target, &spec, t.delta_rad);
+            let done = counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(done, total);
+            h
+        })
+        .collect();
+    for ((g, t), h) in margin.into_iter().zip(margin_held) {
+        groups[g].push((t, h));
+    }
+    Ok(groups
+        .iter()
+        .map(|done| judge(done[0].0.run, &result.runs[done[0].0.run], done))
+        .collect())
+}
+
+/// The margin hold of a run whose held test at the largest steady δ ended at a wheel or
+/// did not settle: at the δ where the search's steady holds, interpolated linearly in δ,
+/// reach (1 − [`MARGIN_SHARE`]) of the reported a_y cosβ (scaled from the one steady hold
+/// in proportion to δ where it is the only one above that). None for any other run.
+fn margin_task(r: &RunResult, done: &[(Task, Held)]) -> Option<Task> {
+    let (t, h) = done.iter().find(|(t, _)| t.role == Role::Steady)?;
+    let wheel = h.stop_wheels.iter().any(|&w| w);
+    if h.steady || !(wheel || h.stop.is_none()) {
+        return None;
+    }
+    let reported = r.ay_vf_mps2?;
+    let target = (1.0 - MARGIN_SHARE) * reported;
+    let mut steady: Vec<(f64, f64)> = r
+        .limit
+        .as_ref()?
+        .holds
+        .iter()
+        .filter(|h| h.verdict == crate::maneuver::Verdict::Steady && h.delta_rad <= t.delta_rad)
+        .map(|h| (h.delta_rad, h.ay_vf_mps2))
+        .collect();
+    steady.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let below = steady.iter().rposition(|&(_, a)| a <= target);
+    let delta = match below {
+        Some(i) if i + 1 < steady.len() => {
+            let ((d0, a0), (d1, a1)) = (steady[i], steady[i + 1]);
+            d0 + (target - a0) / (a1 - a0) * (d1 - d0)
+        }
+        Some(_) => return None,
+        None => {
+            let &(d, a) = steady.first()?;
+            d * target / a
+        }
+    };
+    (delta.is_finite() && delta > 0.0 && delta < t.delta_rad).then_some(Task {
+        run: t.run,
+        role: Role::Margin,
+        delta_rad: delta,
+    })
 }
 
 /// The checks as CSV: one line per checked run.

@@ -16,9 +16,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::drive::{drive, Control, Ctx, Driver};
-use super::plant::{Observation, Plant};
+use super::plant::{Observation, Plant, Recorder};
 use super::search::ay_corr;
 use super::wheels::{WheelWatch, WHEEL_HOLD_S};
+use super::TimeSeries;
 use super::{DriveSettings, ManeuverSettings, Phase, StopReason, Target};
 use crate::model::VehicleModel;
 
@@ -255,6 +256,20 @@ pub fn held_steering<M: VehicleModel>(
     spec: &HeldSpec,
     delta_rad: f64,
 ) -> Held {
+    held_steering_recorded(model, target, s, drive_settings, spec, delta_rad, None)
+}
+
+/// [`held_steering`], with every sample of the test recorded into `record` (settle, rise
+/// and hold, timed from the test's start).
+pub fn held_steering_recorded<M: VehicleModel>(
+    model: &M,
+    target: &Target,
+    s: &ManeuverSettings,
+    drive_settings: &DriveSettings,
+    spec: &HeldSpec,
+    delta_rad: f64,
+    record: Option<&mut TimeSeries>,
+) -> Held {
     let cx = Ctx {
         s,
         drive: drive_settings,
@@ -274,7 +289,8 @@ pub fn held_steering<M: VehicleModel>(
         peak_ay: f64::NEG_INFINITY,
         wheels: WheelWatch::default(),
     };
-    let end = drive(&mut plant, &mut d, &cx, None);
+    let mut rec = record.map(|ts| Recorder::new(ts, &plant.model, 0, 0.0));
+    let end = drive(&mut plant, &mut d, &cx, rec.as_mut());
     let (ay_range, beta_range) = (d.ay.1 - d.ay.0, d.beta.1 - d.beta.0);
     let last = end.last;
     Held {

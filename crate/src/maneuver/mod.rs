@@ -42,7 +42,7 @@ use serde::{Deserialize, Serialize};
 
 pub use detached::DetachedBranch;
 pub use filters::MovingMean;
-pub use held::{held_steering, Held, HeldSpec};
+pub use held::{held_steering, held_steering_recorded, Held, HeldSpec};
 pub use hold::{HoldTest, Verdict};
 pub use pid::SpeedPid;
 pub use settings::{

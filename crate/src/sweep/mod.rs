@@ -213,7 +213,14 @@ trait Runner: Send + Sync {
         cancel: Option<&AtomicBool>,
     ) -> RunResult;
     fn step_plainly(&self, v_mps: f64, dt_s: f64, steps: usize) -> crate::model::Outputs;
-    fn held(&self, setup: &Setup, target: &Target, spec: &HeldSpec, delta_rad: f64) -> Held;
+    fn held(
+        &self,
+        setup: &Setup,
+        target: &Target,
+        spec: &HeldSpec,
+        delta_rad: f64,
+        record: Option<&mut TimeSeries>,
+    ) -> Held;
     fn type_name(&self) -> &'static str;
 }
 
@@ -252,14 +259,22 @@ impl<M: VehicleModel + Clone + Send + Sync> Runner for Proto<M> {
         std::hint::black_box(m.outputs())
     }
 
-    fn held(&self, setup: &Setup, target: &Target, spec: &HeldSpec, delta_rad: f64) -> Held {
-        maneuver::held_steering(
+    fn held(
+        &self,
+        setup: &Setup,
+        target: &Target,
+        spec: &HeldSpec,
+        delta_rad: f64,
+        record: Option<&mut TimeSeries>,
+    ) -> Held {
+        maneuver::held_steering_recorded(
             &self.0,
             target,
             &setup.maneuver,
             &setup.drive,
             spec,
             delta_rad,
+            record,
         )
     }
 
@@ -352,7 +367,20 @@ impl PreparedModel {
     /// A held-steering test of δ = `delta_rad` from straight running at `target`
     /// ([`maneuver::held_steering`]).
     pub fn held(&self, setup: &Setup, target: &Target, spec: &HeldSpec, delta_rad: f64) -> Held {
-        self.0.held(setup, target, spec, delta_rad)
+        self.0.held(setup, target, spec, delta_rad, None)
+    }
+
+    /// [`PreparedModel::held`], with every sample of the test recorded into `record`
+    /// ([`maneuver::held_steering_recorded`]).
+    pub fn held_recorded(
+        &self,
+        setup: &Setup,
+        target: &Target,
+        spec: &HeldSpec,
+        delta_rad: f64,
+        record: &mut TimeSeries,
+    ) -> Held {
+        self.0.held(setup, target, spec, delta_rad, Some(record))
     }
 
     /// Steps a fresh copy `steps` times by `dt_s` from straight driving at the target's speed

@@ -129,8 +129,26 @@ pub fn command(a: VerifyArgs) -> Result<bool, String> {
     let out = dir.join("verify.csv");
     std::fs::write(&out, verify::to_csv(&result, &checks))
         .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+    let below = |k| {
+        checks
+            .iter()
+            .filter(|c| c.confirmed_below == Some(k))
+            .count()
+    };
+    let (force, flat) = (
+        below(verify::Below::ForceLimit),
+        below(verify::Below::FlatFold),
+    );
+    let margin = if force + flat > 0 {
+        format!(
+            " ({force} at a force limit, {flat} at a flat fold: confirmed {} % below the limit)",
+            100.0 * verify::MARGIN_SHARE
+        )
+    } else {
+        String::new()
+    };
     println!(
-        "{} feasible runs checked: {} agree, {} disagree; wrote {}",
+        "{} feasible runs checked: {} agree{margin}, {} disagree; wrote {}",
         checks.len(),
         checks.len() - bad,
         bad,
