@@ -105,6 +105,8 @@ pub(super) const ENDPOINT_STILLNESS: f64 = 0.25;
 pub(super) const STALL_AFTER_BLOCKS: u64 = 8;
 /// Blocks in a row of a stalled motion before a hold counts as leaving.
 pub(super) const STALL_BLOCKS: u32 = 4;
+/// A speed error below this counts as recovered [m/s] (for [`Hold::stalls`]' rule).
+pub(super) const RECOVERED_MPS: f64 = 1e-4;
 /// Smallest change per block of a stalled motion, in steady tolerances.
 pub(super) const STALL_TOLS: f64 = 0.25;
 /// Largest extrapolated rest of the motion of a_y cosβ, in steady tolerances: near a fold the
@@ -178,6 +180,8 @@ pub(super) struct Hold<'a> {
     from_steady: bool,
     /// Blocks in a row whose motion stopped slowing down ([`Hold::stalls`]).
     stalled: u32,
+    /// |speed error| at the end of the last block [m/s].
+    speed_err: Option<f64>,
     /// Blocks in a row whose change of a_y cosβ or β grew by [`GROWTH_RATIO`].
     growth: u32,
     /// Blocks in a row whose means were steady while a_y cosβ oscillated within them.
@@ -230,6 +234,7 @@ impl<'a> Hold<'a> {
             wheel_hold: s.steps(WHEEL_HOLD_S).max(1),
             from_steady,
             stalled: 0,
+            speed_err: None,
             growth: 0,
             oscillating: 0,
             origin: None,
@@ -439,7 +444,16 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 if self.growth >= GROWTH_BLOCKS {
                     return done(Verdict::Leaving);
                 }
+                // While the speed loop is still recovering the drag the steering added (its
+                // error shrinking), a stable car's a_y creeps with it, and near the fold the
+                // branch is so steep that the creep need not slow down for seconds: no stall.
+                let err = if o.active { o.speed_err.abs() } else { 0.0 };
+                let recovering = self
+                    .speed_err
+                    .is_some_and(|p| err < p && err > RECOVERED_MPS);
+                self.speed_err = Some(err);
                 let stalling = self.from_steady
+                    && !recovering
                     && self.t_ay.blocks() >= STALL_AFTER_BLOCKS
                     && Self::stalls(&self.t_ay, h.ay_tol_mps2);
                 self.stalled = if stalling { self.stalled + 1 } else { 0 };
