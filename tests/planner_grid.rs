@@ -222,6 +222,8 @@ fn limits_do_not_depend_on_the_step() {
         (90.0, 34.3, 0.0),
         (50.0, 4.9, 0.0),
         (90.0, 19.6, -10.0),
+        // With the step check at 0.05 this limit was 18.44 m/s² at 2 ms and 32.03 at 1 ms.
+        (90.0, 34.3, -20.0),
     ];
     let base = mf52();
     let mut fine = mf52();
@@ -533,4 +535,31 @@ fn a_traction_limit_is_confirmed_just_below_and_named() {
     assert!(c.verdict.contains("rear-left wheel spins"), "{}", c.verdict);
     let held = c.held_ay_vf_mps2.unwrap();
     assert!(held < reported && held > (1.0 - 0.01) * reported, "{c:?}");
+}
+
+/// A slow creep while the speed loop recovers is not a departure: ocd-mf-simple at v = 90 m/s,
+/// g̃ = 34.3 m/s², a_x = −20 m/s². Each hold that steers on from a steady state costs the car
+/// a little speed (drag), and while the speed loop wins it back (the error shrinking from 0.04
+/// to 0.01 m/s over 3 s) a_y cosβ creeps up by 0.03–0.04 m/s² per 0.25 s, on a branch this
+/// steep without slowing down. The search took that for the bottleneck above the fold and
+/// reported 61.15 m/s² (four holds "leaving" after 4.2 s each). Held from straight running
+/// for 60 s at the run's δ̇, δ = 0.01743 rad is steady at a_y cosβ = 62.91 m/s², and 0.0175
+/// rad is not (the car spins and loses its speed): the limit lies between.
+#[test]
+fn a_creep_while_the_speed_recovers_is_not_leaving() {
+    let t = target(90.0, 34.3, -20.0);
+    let setup = Setup::from_text("{}", "test", Some("ocd-mf-simple"), None).unwrap();
+    let (r, _) = sweep::run_single(&setup, &t).unwrap();
+    let reported = r.ay_vf_mps2.unwrap();
+    let rate = r.delta_rate_radps.unwrap();
+    let steady = held_mf_simple(&t, 0.01743, rate);
+    assert!(steady.steady && steady.stop.is_none(), "{steady:?}");
+    assert!(steady.ay_vf_mps2 > 62.5, "{steady:?}");
+    let past = held_mf_simple(&t, 0.0175, rate);
+    assert!(!past.steady, "{past:?}");
+    assert!(
+        (reported / steady.ay_vf_mps2 - 1.0).abs() < 0.01,
+        "reported {reported:.4}, held {:.4}",
+        steady.ay_vf_mps2
+    );
 }

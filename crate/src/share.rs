@@ -19,7 +19,8 @@
 //! A link holds only what differs from the defaults of the build that wrote it, so when a
 //! default changes, the link version goes up and older links open with the old value where
 //! they do not give one ([`OLD_DEFAULTS`]): `v4=` links are `v3=` links written after
-//! `maneuver.search.fold_max_share` went from 0.04 to 0.08.
+//! `maneuver.search.fold_max_share` went from 0.04 to 0.08, `v5=` links `v4=` links written
+//! after `maneuver.integration.step_tol` went from 0.05 to 0.0125 (the gggv procedure's).
 
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 use base64::Engine as _;
@@ -27,19 +28,23 @@ use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
 use crate::error::{Error, Result};
+use crate::maneuver::Procedure;
 use crate::model::ocd::BUILTIN_NAMES;
 use crate::model::OcdParams;
 use crate::setup::{Setup, OCD_FILE};
 
 /// The share-link format version this build writes (grouped manoeuvre keys, compressed),
 /// and the newest it reads.
-pub const VERSION: u32 = 4;
+pub const VERSION: u32 = 5;
 
 /// Manoeuvre defaults that changed since an older link version: (the newest link version
-/// written with the old default, the settings group, the key, the old default). A link of
-/// that version or older that does not give the key opens with the old default, as the
-/// build that wrote it meant.
-pub const OLD_DEFAULTS: &[(u32, &str, &str, f64)] = &[(3, "search", "fold_max_share", 0.04)];
+/// written with the old default, the procedure whose default it was or `None` for both,
+/// the settings group, the key, the old default). A link of that version or older that does
+/// not give the key opens with the old default, as the build that wrote it meant.
+pub const OLD_DEFAULTS: &[(u32, Option<Procedure>, &str, &str, f64)] = &[
+    (3, None, "search", "fold_max_share", 0.04),
+    (4, Some(Procedure::Gggv), "integration", "step_tol", 0.05),
+];
 
 /// The most bytes a compressed link may inflate to (a bomb is refused, not expanded).
 const MAX_INFLATED: usize = 8 << 20;
@@ -193,7 +198,7 @@ pub fn encode(setup: &Setup, view: &View) -> Result<String> {
     })
 }
 
-/// The fragment (without `#`) of a whole [`Link`]: `v4=` and the compressed JSON.
+/// The fragment (without `#`) of a whole [`Link`]: `v5=` and the compressed JSON.
 pub fn encode_link(link: &Link) -> Result<String> {
     let mut out = payload(&link.setup)?;
     if link.view != View::default() {
@@ -294,7 +299,16 @@ fn old_defaults(value: &mut Value, version: u32) -> Result<()> {
     let Some(top) = value.as_object_mut() else {
         return Ok(());
     };
-    for &(_, group, key, old) in OLD_DEFAULTS.iter().filter(|d| version <= d.0) {
+    // A link names its procedure (`maneuver.procedure`); one without is gggv's.
+    let procedure = top
+        .get("maneuver")
+        .and_then(|m| m.get("procedure"))
+        .and_then(|p| serde_json::from_value::<Procedure>(p.clone()).ok())
+        .unwrap_or(Procedure::Gggv);
+    for &(_, _, group, key, old) in OLD_DEFAULTS
+        .iter()
+        .filter(|d| version <= d.0 && d.1.is_none_or(|p| p == procedure))
+    {
         let maneuver = top
             .entry("maneuver")
             .or_insert_with(|| Value::Object(Map::new()));
@@ -337,13 +351,14 @@ fn truncate(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::maneuver::ManeuverSettings;
     use crate::setup::Range;
 
     #[test]
     fn default_setup_gives_a_short_link_that_round_trips() {
         let s = Setup::default();
         let link = encode(&s, &View::default()).unwrap();
-        assert!(link.starts_with("v4=") && link.len() < 90, "{link}");
+        assert!(link.starts_with("v5=") && link.len() < 90, "{link}");
         assert_eq!(decode(&link).unwrap(), (s, View::default()));
     }
 
@@ -353,18 +368,40 @@ mod tests {
         assert_eq!(s.maneuver.search.fold_max_share, 0.08);
         let link = encode(&s, &View::default()).unwrap();
         // The same payload as a version-3 link: written when the default was 0.04.
-        let old = link.replacen("v4=", "v3=", 1);
+        let old = link.replacen("v5=", "v3=", 1);
         let (opened, _) = decode(&old).unwrap();
         assert_eq!(opened.maneuver.search.fold_max_share, 0.04);
+        assert_eq!(opened.maneuver.integration.step_tol, 0.05);
         // A value the old link gives stands; written again, the link says 0.04 itself.
         let mut given = s.clone();
         given.maneuver.search.fold_max_share = 0.06;
+        given.maneuver.integration.step_tol = 0.02;
         let old = encode(&given, &View::default())
             .unwrap()
-            .replacen("v4=", "v3=", 1);
+            .replacen("v5=", "v3=", 1);
         assert_eq!(decode(&old).unwrap().0, given);
         let again = encode(&opened, &View::default()).unwrap();
         assert_eq!(decode(&again).unwrap().0, opened);
+    }
+
+    #[test]
+    fn an_old_default_of_one_procedure_is_not_given_to_the_other() {
+        let s = Setup::default();
+        assert_eq!(s.maneuver.integration.step_tol, 0.0125);
+        let v4 = encode(&s, &View::default())
+            .unwrap()
+            .replacen("v5=", "v4=", 1);
+        let (opened, _) = decode(&v4).unwrap();
+        assert_eq!(opened.maneuver.integration.step_tol, 0.05);
+        assert_eq!(opened.maneuver.search.fold_max_share, 0.08);
+        // The reference procedure's step check was off before and is off now.
+        let mut r = Setup::default();
+        r.maneuver = ManeuverSettings::preset(Procedure::Reference, r.maneuver.dt_s);
+        assert_eq!(r.maneuver.integration.step_tol, 0.0);
+        let v4 = encode(&r, &View::default())
+            .unwrap()
+            .replacen("v5=", "v4=", 1);
+        assert_eq!(decode(&v4).unwrap().0, r);
     }
 
     #[test]
@@ -416,7 +453,7 @@ mod tests {
         s.ocd.set = car.to_json_map().into_iter().collect();
         s.grid.v = Range::new(30.0, 50.0, 2);
         let link = encode(&s, &View::default()).unwrap();
-        assert!(link.starts_with("v4=") && link.len() < 300, "{link}");
+        assert!(link.starts_with("v5=") && link.len() < 300, "{link}");
         let (back, _) = decode(&link).unwrap();
         assert_eq!(back, s);
         assert_eq!(back.ocd_params().unwrap(), car);
@@ -460,7 +497,7 @@ mod tests {
             compare: Some(a.clone()),
         };
         let text = encode_link(&link).unwrap();
-        assert!(text.starts_with("v4="), "{text}");
+        assert!(text.starts_with("v5="), "{text}");
         assert_eq!(decode_link(&text).unwrap(), link);
         // A bad pinned setup is named as such.
         let json = r#"{"model":"validation","compare":{"validation":{"mass_kg":-1}}}"#;

@@ -160,9 +160,13 @@ fn share_links_of_before_the_groups_open_into_them() {
     // Written before the default went to 0.08, both links open with 0.04.
     assert_eq!(b.search.fold_max_share, 0.04);
     assert_eq!(a.search.fold_max_share, 0.04);
-    // Written again, a link is version 4 and opens to the same.
+    // Written before the step check's default went to 0.0125: B (gggv) opens with 0.05, A
+    // (the reference procedure, no step check) with its 0.
+    assert_eq!(b.integration.step_tol, 0.05);
+    assert_eq!(a.integration.step_tol, 0.0);
+    // Written again, a link is version 5 and opens to the same.
     let again = share::encode_link(&share::decode_link(v2).unwrap()).unwrap();
-    assert!(again.starts_with("v4="));
+    assert!(again.starts_with("v5="));
     assert_eq!(
         share::decode_link(&again).unwrap(),
         share::decode_link(v2).unwrap()

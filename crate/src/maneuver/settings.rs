@@ -266,7 +266,7 @@ impl Default for ManeuverSettings {
             },
             integration: IntegrationSettings {
                 substep_margin: 1.0 / 3.0,
-                step_tol: 0.05,
+                step_tol: 0.0125,
             },
             ..r
         }
