@@ -41,7 +41,7 @@ def main(mf52, mfs, out):
             over = [p for p in pts if p[2] == "oversteer"]
             ax.plot([p[1] for p in over], [p[0] for p in over], "x",
                     color=line.get_color(), ms=7)
-        ax.set_title(f"{name}: corner slices of the planner grid (x: oversteer)")
+        ax.set_title(f"{name}: planner-grid corner slices (x: oversteer)", fontsize=11)
         ax.set_xlabel("a_y,max = a_y cosβ − a_x sinβ [m/s²]")
         ax.set_ylabel("a_x [m/s²]")
         ax.grid(alpha=0.3)

@@ -148,8 +148,10 @@ fn mf52_lateral_limit_rises_with_mu() {
         .collect();
     eprintln!("MF52 a_y,max at μ 0.6, 0.8, 1.0: {ay:?}");
     assert!(ay[0] < ay[1] && ay[1] < ay[2], "{ay:?}");
-    // μ = 1 is the model as parametrised: the reference's 12.668517 (a_y cosβ).
-    assert!((result.runs[2].ay_vf_mps2.unwrap() / 12.668517 - 1.0).abs() < 1e-6);
+    // μ = 1 is the model as parametrised: the reference's a_y cosβ, 12.668533 at 1 ms (at
+    // 4 ms the step check takes the substeps that bring it there; the reference's plain 4 ms
+    // step gives 12.668517, see tests/ocd_qss.rs).
+    assert!((result.runs[2].ay_vf_mps2.unwrap() / 12.668533 - 1.0).abs() < 1e-6);
     assert!(ay[0] < 0.8 * ay[2], "{ay:?}");
 }
 

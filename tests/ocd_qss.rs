@@ -25,20 +25,28 @@ fn ay_at(setup: &Setup, gz: f64) -> f64 {
 }
 
 /// The reference implementation reports a_y·cosβ = 12.668517 for MF52 / DEFAULT at v = 40,
-/// g̃ = 9.81, a_x = 0, 4 ms, RWD, brake balance 0.6 (12.668533 at 1 ms).
+/// g̃ = 9.81, a_x = 0, 4 ms, RWD, brake balance 0.6 (12.668533 at 1 ms). Its 4 ms is a plain
+/// step: with the step check off gggv gives its number; with the default check
+/// (`integration.step_tol` = 0.0125) the 4 ms run takes the substeps that give the 1 ms one.
 #[test]
 fn mf52_single_run_matches_the_reference() {
-    let setup = mf52(0.004);
+    let mut setup = mf52(0.004);
     assert!(setup.model_entry().unwrap().is_ocd());
     assert_eq!(
         (setup.drive.rear_drive_share, setup.drive.brake_front_share),
         (1.0, 0.6)
     );
     let ay = ay_at(&setup, 9.81);
-    assert!((ay / 12.668517 - 1.0).abs() < 0.002, "{ay}");
     assert!(
-        (ay / 12.668517 - 1.0).abs() < 1e-6,
-        "{ay} (a tighter check of the same run)"
+        (ay / 12.668533 - 1.0).abs() < 1e-6,
+        "{ay} (the reference at 1 ms)"
+    );
+    setup.maneuver.integration.step_tol = 0.0;
+    let plain = ay_at(&setup, 9.81);
+    assert!((plain / 12.668517 - 1.0).abs() < 0.002, "{plain}");
+    assert!(
+        (plain / 12.668517 - 1.0).abs() < 1e-6,
+        "{plain} (a tighter check of the same run)"
     );
 }
 

@@ -166,7 +166,8 @@ fn the_traction_limit_at_low_speed_and_high_load_is_the_cars() {
         (Status::Infeasible, StopReason::TractionLimit),
         "{r:?}"
     );
-    assert!(r.steps < 20_000, "ended early: {} steps", r.steps);
+    // Within seconds of the settle, not at the 300 s time limit.
+    assert!(r.simulated_s < 30.0, "ended early: {} s", r.simulated_s);
 
     // The continuation: straight running at 10 m/s, g̃ = 19.6, a_x rising 0 → 10 over 40 s.
     let mut m = OcdModel::builtin("ocd-mf52").unwrap();
@@ -326,18 +327,22 @@ fn straight_running_past_the_critical_speed_is_unstable_and_said_so() {
 }
 
 /// A stable branch detached from the one that grows from straight running: ocd-mf-simple at
-/// v = 80 m/s, g̃ = 24.5 m/s², a_x = −28. The search follows the branch from straight
-/// running to its fold at a_y cosβ ≈ 4.5 m/s², and `gggv verify` agrees (the largest steady
-/// δ holds for 60 s, the smallest δ the car left does not). Held at 2 and 5 times that δ,
-/// raised in 4 s, the car settles on a second branch with five times the grip: the car holds
-/// it, but only when steered into it quickly, across the δ where it leaves the first branch.
-/// `gggv verify --detached` reports it and still agrees with the limit.
+/// v = 90 m/s, g̃ = 34.3 m/s², a_x = −18. The search follows the branch from straight
+/// running to its fold at a_y cosβ ≈ 65.7 m/s², and `gggv verify` agrees (the largest steady
+/// δ holds for 60 s, the smallest δ the car left does not). Held at 10 times that δ, raised in
+/// 4 s, the car settles on a second, understeering branch (front slip angles 0.149 rad, beyond
+/// the tires' peak; rear 0.079) with 6.5 % more grip, the same at 1 ms: the car holds it, but
+/// only when steered into it quickly, across the δ where it leaves the first branch.
+/// `gggv verify --detached` reports it and still agrees with the limit. (The example until
+/// the step check's tolerance went to 0.0125, v = 80, g̃ = 24.5, a_x = −28, was the 2 ms
+/// step's: its "first branch" folded at 4.5 m/s², at 1 ms the branch from straight running
+/// goes on to 32.4.)
 #[test]
 fn a_detached_stable_branch_is_found_and_named() {
     let mut setup = Setup::from_text("{}", "test", Some("ocd-mf-simple"), None).unwrap();
-    setup.grid.v = Range::single(80.0);
-    setup.grid.gz = Range::single(24.5);
-    setup.grid.ax = Range::single(-28.0);
+    setup.grid.v = Range::single(90.0);
+    setup.grid.gz = Range::single(34.3);
+    setup.grid.ax = Range::single(-18.0);
     setup.grid.insert_zero_ax = false;
     let result = sweep::run_setup(&setup, &sweep::Hooks::default()).unwrap();
     let r = &result.runs[0];
@@ -348,10 +353,14 @@ fn a_detached_stable_branch_is_found_and_named() {
     let d = c.detached.expect("a detached branch");
     eprintln!("limit {limit:.4}, verify: {}; detached {d:?}", c.verdict);
     assert!(c.agrees, "{}", c.verdict);
-    assert!(limit > 3.0 && limit < 6.0, "{limit}");
-    assert!(d.ay_vf_mps2 > 4.0 * limit, "{d:?}");
+    assert!(limit > 60.0 && limit < 70.0, "{limit}");
+    assert!(d.ay_vf_mps2 > 1.05 * limit, "{d:?}");
+    // Understeering: the front tires far past their peak, the rear not.
     let [front, rear] = d.alpha_rad.expect("slip angles");
-    assert!(front > 0.0 && rear > 0.0, "{front} {rear}");
+    assert!(
+        front > 0.12 && rear > 0.0 && rear < 0.6 * front,
+        "{front} {rear}"
+    );
     // The run itself finds the same branch: a sweep with search.detached_scan records it in
     // gggv.json (the limit unchanged, the scan's holds in the steps), and a single run
     // (`gggv run`, the page's inspector) looks for it without the setting.

@@ -518,11 +518,11 @@ test('an infeasible point says why it stopped in the core\'s words, on hover and
 });
 
 test('the inspector names a detached stable branch above the fold, as gggv run prints it', async () => {
-  // ocd-mf-simple at v = 80, g̃ = 24.5, a_x = −28: the branch from straight running folds at
-  // a_y cosβ ≈ 4.5; held at 2 and 5 times its largest steady δ, raised in 4 s, the car
-  // settles on a second branch with five times the grip (tests/planner_grid.rs).
+  // ocd-mf-simple at v = 90, g̃ = 34.3, a_x = −18: the branch from straight running folds at
+  // a_y cosβ ≈ 65.7; held at 10 times its largest steady δ, raised in 4 s, the car settles on
+  // a second, understeering branch with 6.5 % more grip (tests/planner_grid.rs).
   const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'gggv-run-'));
-  const out = execFileSync(gggv, ['run', '--model', 'ocd-mf-simple', '--v', '80', '--gz', '24.5', '--ax', '-28', '--out', dir], { encoding: 'utf8' });
+  const out = execFileSync(gggv, ['run', '--model', 'ocd-mf-simple', '--v', '90', '--gz', '34.3', '--ax', '-18', '--out', dir], { encoding: 'utf8' });
   const words = /detached stable branch \(not the limit[^)]*\): (.*)$/m.exec(out)?.[1];
   assert.match(words ?? '', /^a_y cosβ = \d+\.\d\d m\/s² held at δ = /, out);
   const held = Number(/a_y cosβ = (\d+\.\d\d)/.exec(words)[1]);
@@ -530,15 +530,15 @@ test('the inspector names a detached stable branch above the fold, as gggv run p
   try {
     const page = await open(b.ctx, `${isolated}/index.html`);
     await page.selectOption('#model', 'ocd-mf-simple');
-    await fillGrid(page, { v: [80, 80, 1], gz: [24.5, 24.5, 1], ax: [-28, -28, 1] });
+    await fillGrid(page, { v: [90, 90, 1], gz: [34.3, 34.3, 1], ax: [-18, -18, 1] });
     assert.equal(await runToEnd(page), 'done');
     const row = (await download(page, 'download-csv')).trim().split('\n')[1].split(',');
     const ay = Number(row[3]);
-    assert.ok(held > 4 * ay, `${held} against the limit ${ay}`);
+    assert.ok(held > 1.05 * ay, `${held} against the limit ${ay}`);
     const box = await page.locator('#chart-gg').boundingBox();
     const m = await page.evaluate(() => JSON.parse(JSON.stringify(window.__gggvMappings?.gg ?? null)));
     const fx = (ay - m.x[0]) / (m.x[1] - m.x[0]);
-    const fy = (m.y[1] - -28) / (m.y[1] - m.y[0]);
+    const fy = (m.y[1] - -18) / (m.y[1] - m.y[0]);
     const scale = box.width / 760;
     await page.mouse.click(box.x + (m.left + fx * (m.right - m.left)) * scale, box.y + (m.top + fy * (m.bottom - m.top)) * scale);
     await page.waitForSelector('#hold-detached:not([hidden])', { timeout: 90_000 });
