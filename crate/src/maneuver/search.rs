@@ -300,7 +300,19 @@ impl<M: VehicleModel> Search<M> {
         }
         let tol = cx.s.search.fit_rel_tol;
         let top = self.left.min(self.delta_end.max(self.hi));
-        fold_fit(&self.branch.steady_beta, top).and_then(|f| match self.ghost {
+        let steady = &self.branch.steady_beta;
+        // A fit pinned to the ramp's end says only that the last holds do not bend like a
+        // fold below it; then the fold is placed below the smallest δ held without a steady
+        // verdict (MF52 v = 50, g̃ = 19.6, a_x = −30: pinned 50 % beyond the largest steady
+        // δ, the fit put the limit 5 % above what the car holds from straight running).
+        let fit = fold_fit(steady, top).and_then(|f| {
+            if f.delta >= top && self.hi < top {
+                fold_fit(steady, self.hi)
+            } else {
+                Some(f)
+            }
+        });
+        fit.and_then(|f| match self.ghost {
             Some(g) if f.ay_vf > g * (1.0 + tol) => None,
             Some(g) if f.ay_vf > g => Some(FoldFit { ay_vf: g, ..f }),
             _ => Some(f),
