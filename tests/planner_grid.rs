@@ -12,6 +12,8 @@
 //!   continuous right-hand side gets an eigenvalue with a positive real part before a_x
 //!   reaches 10 m/s²: straight running there is not stable at fixed torque (a wheel-hop mode
 //!   of the driven axle at about 23 Hz);
+//! - (v 50, g̃ 19.6, a_x −30): within 1 % of the held scan where the search's holds above its
+//!   largest steady δ stay undecided;
 //! - the step-size independence on a corner subset: halving the control period and the
 //!   integration tolerances moves no feasible limit by more than 0.3 %.
 //! - heavy braking at ocd-mf-simple's planner grid: where the braked inner front wheel locks
@@ -129,6 +131,14 @@ fn high_speed_high_load_braking_is_right() {
     corner(90.0, 34.3, -10.0);
 }
 
+/// Heavy braking where no hold of the search saw the car leave (the holds above the largest
+/// steady δ stay undecided for 30 s): the fold fit through the last steady holds, pinned to
+/// the ramp's end, put the limit 5 % above what the car holds (a_y cosβ 6.371 against 6.07).
+#[test]
+fn a_fold_is_not_extrapolated_past_holds_that_did_not_settle() {
+    corner(50.0, 19.6, -30.0);
+}
+
 /// The largest real part of the eigenvalues of the model's continuous equations at its
 /// state, positions and yaw angle left out (they feed nothing back).
 fn growth_rate(m: &OcdModel) -> (f64, f64) {
@@ -225,6 +235,8 @@ fn limits_do_not_depend_on_the_step() {
         (90.0, 19.6, -10.0),
         // With the step check at 0.05 this limit was 18.44 m/s² at 2 ms and 32.03 at 1 ms.
         (90.0, 34.3, -20.0),
+        // With the fold fit pinned to the ramp's end, 5.819 at 2 ms and 5.538 at 1 ms.
+        (50.0, 19.6, -30.0),
     ];
     let base = mf52();
     let mut fine = mf52();
