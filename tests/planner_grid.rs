@@ -14,6 +14,8 @@
 //!   of the driven axle at about 23 Hz);
 //! - (v 50, g̃ 19.6, a_x −30): within 1 % of the held scan where the search's holds above its
 //!   largest steady δ stay undecided;
+//! - (v 20, g̃ 24.5, a_x −28): an a_y peak of the ramp just before a braked wheel locks is
+//!   not taken as a clean understeer peak; the limit holds from straight running;
 //! - the step-size independence on a corner subset: halving the control period and the
 //!   integration tolerances moves no feasible limit by more than 0.3 %.
 //! - heavy braking at ocd-mf-simple's planner grid: where the braked inner front wheel locks
@@ -137,6 +139,48 @@ fn high_speed_high_load_braking_is_right() {
 #[test]
 fn a_fold_is_not_extrapolated_past_holds_that_did_not_settle() {
     corner(50.0, 19.6, -30.0);
+}
+
+/// Heavy braking at low speed: the braked inner front wheel passes its force peak as the turn
+/// unloads it and locks just after the ramp's a_y peak (a_y cosβ 11.448 m/s² at δ = 0.09716
+/// rad, with the yaw error of a clean peak): that δ, held from straight running, locks the
+/// wheel. The limit is the peak of the steady branch: held from straight running at 0.5 ms
+/// its δ is steady with every wheel rolling, at the reported a_y cosβ, and no δ within ±2 %
+/// holds more.
+#[test]
+fn a_ramp_peak_where_a_wheel_then_locks_is_not_the_limit() {
+    let t = target(20.0, 24.5, -28.0);
+    let (r, _) = sweep::run_single(&mf52(), &t).unwrap();
+    assert_eq!(r.status, Status::Understeer, "{r:?}");
+    let reported = r.ay_vf_mps2.unwrap();
+    let delta = r.limit.as_ref().unwrap().delta_rad;
+    let mut setup = mf52();
+    setup.maneuver.dt_s = 0.0005;
+    let model = OcdModel::builtin("ocd-mf52").unwrap();
+    let held = |d: f64| {
+        let spec = HeldSpec::default().at_rate(d, r.delta_rate_radps);
+        held_steering(&model, &t, &setup.maneuver, &setup.drive, &spec, d)
+    };
+    let h = held(delta);
+    eprintln!(
+        "reported {reported:.5} at δ = {delta:.6}; held {:.5} (steady {})",
+        h.ay_vf_mps2, h.steady
+    );
+    assert!(h.steady && h.stop.is_none(), "{h:?}");
+    assert!(
+        ((reported - h.ay_vf_mps2) / h.ay_vf_mps2).abs() < 1e-3,
+        "reported {reported}, held {}",
+        h.ay_vf_mps2
+    );
+    for k in [0.98, 1.02] {
+        let h = held(k * delta);
+        eprintln!("  {k} δ: steady {} a_y cosβ {:.5}", h.steady, h.ay_vf_mps2);
+        assert!(
+            !h.steady || h.ay_vf_mps2 <= reported * (1.0 + 1e-3),
+            "{k} δ holds {} > {reported}",
+            h.ay_vf_mps2
+        );
+    }
 }
 
 /// The largest real part of the eigenvalues of the model's continuous equations at its

@@ -38,6 +38,9 @@
 //!   the inner rear wheel's slip at 0.062; raised at the ramp's rate from straight running,
 //!   that δ spins the wheel, δ = 0.01113 rad holds 5.7225 m/s², 0.35 % below). At a flat
 //!   fold the slow mode's time constant grows as 1/√(δ_f − δ), beyond the hold;
+//!   where the limit lies below the largest steady δ (the steady holds' a_y peaked first: an
+//!   understeer peak found by the search), it is also held at its own δ, and the larger
+//!   steady a_y cosβ of the two is compared;
 //! - a limit from the ramp (an understeer peak): a held scan at 0.9, 1 and 1.1 times the
 //!   limit's δ; the largest steady a_y cosβ of the scan must be within [`AY_SHARE`] of the
 //!   reported one.
@@ -143,6 +146,11 @@ fn tasks(run: usize, r: &RunResult, detached: bool) -> Vec<Task> {
         (LimitMethod::StabilitySearch, Some([lo, hi])) => [
             lo.map(|d| (Role::Steady, d)),
             hi.map(|d| (Role::NotSteady, d)),
+            // Where the steady holds' a_y peaked below the largest steady δ (an understeer
+            // peak the ramp could not give: a wheel locked on it), the value is held where
+            // it was found.
+            lo.filter(|&lo| limit.delta_rad < lo)
+                .map(|_| (Role::Scan, limit.delta_rad)),
         ]
         .into_iter()
         .flatten()
@@ -264,7 +272,9 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
                     t.delta_rad, h.ay_range_mps2, h.beta_range_rad
                 ),
             }),
-            Role::Steady => steady_ay = Some(h.ay_vf_mps2),
+            Role::Steady => {
+                steady_ay = Some(steady_ay.map_or(h.ay_vf_mps2, |a: f64| a.max(h.ay_vf_mps2)));
+            }
             Role::NotSteady => hi = Some((t.delta_rad, *h)),
             Role::Scan if h.steady => {
                 steady_ay = Some(steady_ay.map_or(h.ay_vf_mps2, |a: f64| a.max(h.ay_vf_mps2)));

@@ -32,6 +32,10 @@ pub(super) struct Ramp<M> {
     /// Reference scoring: the last stable sample at the first sample with e > `stop.yaw_err_max_radps`.
     flagged: Option<Option<LimitSample>>,
     no_increase: u64,
+    /// A wheel locked or spun at some sample of the ramp: its a_y peak is then no clean
+    /// understeer peak (MF52 v = 20, g̃ = 24.5, a_x = −28: the braked inner front wheel passes
+    /// its force peak as the turn unloads it, and locks just after the ramp's a_y peak).
+    pub slid: bool,
     /// States saved for the stability search.
     pub snaps: Vec<Snapshot<M>>,
     snap_every: u64,
@@ -47,6 +51,7 @@ impl<M: VehicleModel> Ramp<M> {
             last_stable: None,
             flagged: None,
             no_increase: 0,
+            slid: false,
             snaps: Vec::new(),
             snap_every: n.snap_every,
             next_snap: i + 1,
@@ -97,6 +102,7 @@ impl<M: VehicleModel> Ramp<M> {
             yaw_err_kin: o.yaw_err_kin,
             delta: self.delta,
         };
+        self.slid |= o.wheel_slid;
         if self.running_max.is_none_or(|m| here.ay_vf > m.ay_vf) {
             self.running_max = Some(here);
         }

@@ -100,6 +100,7 @@ fn after_ramp<M: VehicleModel>(
         _ => e.reason,
     };
     let clean = !e.unstable
+        && !ramp.slid
         && matches!(e.reason, StopReason::PeakFound | StopReason::SteeringLimit)
         && e.limit
             .is_some_and(|l| l.yaw_err_kin < s.search.clean_peak_yaw_err_radps);

@@ -52,7 +52,7 @@ pub fn limit_values(ay_corr: Option<f64>, kappa: Option<f64>) -> String {
 pub fn limit_method_words(method: LimitMethod) -> &'static str {
     match method {
         LimitMethod::RampPeak => {
-            "the ramp's a_y peak (a clean understeer peak: the car was steady there)"
+            "the ramp's a_y peak (a clean understeer peak: the car was steady there, every wheel rolling)"
         }
         LimitMethod::RampLastStable => "the ramp's last stable sample before the instability",
         LimitMethod::RampReference => "the reference's scoring of the ramp",
@@ -117,8 +117,8 @@ impl Phase {
             ),
             Phase::Stopped => (
                 "Stop",
-                "The run ends. At a clean understeer peak (the car steady there) the ramp's a_y \
-                 peak is the limit, corrected for side slip. Any other end of the ramp (an \
+                "The run ends. At a clean understeer peak (the car steady there, no wheel locked \
+                 or spun on the ramp) the ramp's a_y peak is the limit, corrected for side slip. Any other end of the ramp (an \
                  instability, the steering limit, a peak the car was not steady at) is decided by \
                  the held-steering tests of the stability search below; the reference procedure, \
                  which has none, scores the ramp itself. A run stopped before the ramp has no \
