@@ -43,10 +43,9 @@ fn mf52_single_run_matches_the_reference() {
     );
     setup.maneuver.integration.step_tol = 0.0;
     let plain = ay_at(&setup, 9.81);
-    assert!((plain / 12.668517 - 1.0).abs() < 0.002, "{plain}");
     assert!(
         (plain / 12.668517 - 1.0).abs() < 1e-6,
-        "{plain} (a tighter check of the same run)"
+        "{plain} (the reference at 4 ms)"
     );
 }
 

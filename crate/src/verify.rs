@@ -257,7 +257,7 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
                 steady_ay = Some(m.ay_vf_mps2);
             }
             Role::Steady if !h.steady => problems.push(match h.stop {
-                Some(reason) if h.stop_wheels.iter().any(|&w| w) => format!(
+                Some(reason) if h.wheel_stopped() => format!(
                     "δ = {:.6} rad (largest steady) is not held: from straight running {}",
                     t.delta_rad,
                     wheel_stop_words(reason, h, reported)
@@ -287,7 +287,7 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
                 100.0 * MARGIN_SHARE,
                 if h.steady {
                     format!("holds a_y cosβ = {:.4} m/s²", h.ay_vf_mps2)
-                } else if h.stop.is_some() && h.stop_wheels.iter().any(|&w| w) {
+                } else if h.stop.is_some() && h.wheel_stopped() {
                     "ends at a wheel too".to_string()
                 } else {
                     "is not steady either".to_string()
@@ -355,23 +355,22 @@ pub fn verify(
         .enumerate()
         .flat_map(|(i, r)| tasks(i, r, detached))
         .collect();
-    let total = all.len();
+    let total = std::sync::atomic::AtomicUsize::new(all.len());
     let counter = std::sync::atomic::AtomicUsize::new(0);
-    let held: Vec<Held> = all
-        .par_iter()
-        .map(|t| {
-            let r = &result.runs[t.run];
-            // The detached scan steers quickly (4 s), the others at most at the ramp's rate.
-            let spec = match t.role {
-                Role::Detached => crate::maneuver::detached::spec(),
-                _ => spec.at_rate(t.delta_rad, r.delta_rate_radps),
-            };
-            let h = model.held(&result.setup, &r.target, &spec, t.delta_rad);
-            let done = counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            progress(done, total);
-            h
-        })
-        .collect();
+    // One held test, counted for the progress bar.
+    let run_task = |t: &Task| {
+        let r = &result.runs[t.run];
+        // The detached scan steers quickly (4 s), the others at most at the ramp's rate.
+        let spec = match t.role {
+            Role::Detached => crate::maneuver::detached::spec(),
+            _ => spec.at_rate(t.delta_rad, r.delta_rate_radps),
+        };
+        let h = model.held(&result.setup, &r.target, &spec, t.delta_rad);
+        let done = counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        progress(done, total.load(std::sync::atomic::Ordering::Relaxed));
+        h
+    };
+    let held: Vec<Held> = all.par_iter().map(run_task).collect();
     let mut groups: Vec<Vec<(Task, Held)>> = Vec::new();
     for (t, h) in all.iter().zip(held) {
         match groups.last_mut() {
@@ -385,18 +384,8 @@ pub fn verify(
         .enumerate()
         .filter_map(|(g, done)| margin_task(&result.runs[done[0].0.run], done).map(|t| (g, t)))
         .collect();
-    let total = total + margin.len();
-    let margin_held: Vec<Held> = margin
-        .par_iter()
-        .map(|(_, t)| {
-            let r = &result.runs[t.run];
-            let spec = spec.at_rate(t.delta_rad, r.delta_rate_radps);
-            let h = model.held(&result.setup, &r.target, &spec, t.delta_rad);
-            let done = counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            progress(done, total);
-            h
-        })
-        .collect();
+    total.fetch_add(margin.len(), std::sync::atomic::Ordering::Relaxed);
+    let margin_held: Vec<Held> = margin.par_iter().map(|(_, t)| run_task(t)).collect();
     for ((g, t), h) in margin.into_iter().zip(margin_held) {
         groups[g].push((t, h));
     }
@@ -412,7 +401,7 @@ pub fn verify(
 /// in proportion to δ where it is the only one above that). None for any other run.
 fn margin_task(r: &RunResult, done: &[(Task, Held)]) -> Option<Task> {
     let (t, h) = done.iter().find(|(t, _)| t.role == Role::Steady)?;
-    let wheel = h.stop_wheels.iter().any(|&w| w);
+    let wheel = h.wheel_stopped();
     if h.steady || !(wheel || h.stop.is_none()) {
         return None;
     }

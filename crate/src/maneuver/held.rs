@@ -123,6 +123,13 @@ pub struct Held {
     pub alpha_rad: Option<[f64; 2]>,
 }
 
+impl Held {
+    /// The test ended at the wheels: one locked or spun.
+    pub fn wheel_stopped(&self) -> bool {
+        self.stop_wheels.iter().any(|&w| w)
+    }
+}
+
 /// The mean front and rear slip angles [rad] a model reports among its signals, if it does.
 fn axle_slip_angles<M: VehicleModel>(model: &M) -> Option<[f64; 2]> {
     let names = model.signal_names();
