@@ -141,6 +141,38 @@ fn a_fold_is_not_extrapolated_past_holds_that_did_not_settle() {
     corner(50.0, 19.6, -30.0);
 }
 
+/// A fold between an undecided hold and the δ the car left: the fit through the steady holds,
+/// pinned to the left δ, was not credible and the limit was the largest steady hold's,
+/// 1.3 % below a state the car holds. Held 300 s from straight running, δ = 0.0049651 rad
+/// (the search's undecided hold) is steady at a_y cosβ = 16.064 m/s² and 0.0049662 rad is
+/// not; the limit is the fold between them (the √-law through three 300 s holds puts it at
+/// 16.091).
+#[test]
+fn a_fold_beyond_an_undecided_hold_is_not_cut_short() {
+    let t = target(70.0, 24.5, -28.0);
+    let setup = mf52();
+    let (r, _) = sweep::run_single(&setup, &t).unwrap();
+    assert_eq!(r.status, Status::Oversteer, "{r:?}");
+    let reported = r.ay_vf_mps2.unwrap();
+    let model = OcdModel::builtin("ocd-mf52").unwrap();
+    let held = |d: f64| {
+        let mut spec = HeldSpec::default().at_rate(d, r.delta_rate_radps);
+        spec.hold_s = 300.0;
+        held_steering(&model, &t, &setup.maneuver, &setup.drive, &spec, d)
+    };
+    let (below, above) = (held(0.0049651), held(0.0049662));
+    eprintln!(
+        "reported {reported:.4}; held 300 s: {:.4} (steady {}), {:.4} (steady {})",
+        below.ay_vf_mps2, below.steady, above.ay_vf_mps2, above.steady
+    );
+    assert!(below.steady && !above.steady, "{below:?} {above:?}");
+    assert!(
+        reported >= below.ay_vf_mps2 * (1.0 - 1e-3) && reported <= below.ay_vf_mps2 * 1.01,
+        "reported {reported}, held {}",
+        below.ay_vf_mps2
+    );
+}
+
 /// Heavy braking at low speed: the braked inner front wheel passes its force peak as the turn
 /// unloads it and locks just after the ramp's a_y peak (a_y cosβ 11.448 m/s² at δ = 0.09716
 /// rad, with the yaw error of a clean peak): that δ, held from straight running, locks the

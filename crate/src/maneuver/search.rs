@@ -301,13 +301,17 @@ impl<M: VehicleModel> Search<M> {
         let tol = cx.s.search.fit_rel_tol;
         let top = self.left.min(self.delta_end.max(self.hi));
         let steady = &self.branch.steady_beta;
-        // A fit pinned to the ramp's end (no hold left below it) says only that the last
-        // holds do not bend like a fold below it; then the fold is placed below the smallest
-        // δ held without a steady verdict (MF52 v = 50, g̃ = 19.6, a_x = −30: pinned 50 %
-        // beyond the largest steady δ, the fit put the limit 5 % above what the car holds
-        // from straight running). A fit pinned to a hold the car left stays as it is.
+        // A fit pinned to its bound (the ramp's end, or the smallest δ the car left) says
+        // only that the last holds do not bend like a fold below it; where an undecided hold
+        // lies below that bound, the fold is placed below the undecided hold (MF52 v = 50,
+        // g̃ = 19.6, a_x = −30: pinned to the ramp's end, 50 % beyond the largest steady δ,
+        // the fit put the limit 5 % above what the car holds from straight running; v = 40,
+        // g̃ = 19.6, a_x = −26: pinned to the δ it left, 1.6 % above; where the fold lies
+        // between the undecided hold and the bound, e.g. v = 70, g̃ = 24.5, a_x = −28, 300 s
+        // holds from straight running confirm the undecided δ, and the fit there is the
+        // better limit).
         let fit = fold_fit(steady, top).and_then(|f| {
-            if f.delta >= top && top < self.left && self.hi < top {
+            if f.delta >= top && self.hi < top {
                 fold_fit(steady, self.hi)
             } else {
                 Some(f)
