@@ -7,7 +7,7 @@ use super::drive::{Control, Driver};
 use super::gain::{GainStep, GainTest};
 use super::plant::{Observation, Plant, Saved};
 use super::ramp::{Ramp, RampEnd, SNAPSHOT_EVERY_S};
-use super::wheels::{WheelWatch, WHEEL_HOLD_S, WHEEL_SLIP_LIMIT};
+use super::wheels::{sliding, WheelWatch, WHEEL_HOLD_S};
 use super::{ManeuverSettings, Phase, Scoring, Status, StopDetail, StopReason};
 use crate::model::{VehicleModel, WHEELS};
 
@@ -38,7 +38,7 @@ pub(super) struct Signals {
     pub yaw_err: f64,
     pub yaw_err_kin: f64,
     pub yaw_err_rate: f64,
-    /// A wheel's slip beyond ±[`WHEEL_SLIP_LIMIT`] (locked or spinning).
+    /// A wheel locked or spinning ([`sliding`]).
     pub wheel_slid: bool,
 }
 
@@ -56,7 +56,7 @@ impl Signals {
             yaw_err: o.yaw_err,
             yaw_err_kin: o.yaw_err_kin,
             yaw_err_rate: o.yaw_err_rate,
-            wheel_slid: o.slip.iter().any(|k| k.abs() > WHEEL_SLIP_LIMIT),
+            wheel_slid: sliding(o).contains(&true),
         }
     }
 }

@@ -13,6 +13,12 @@ pub const WHEEL_SLIP_LIMIT: f64 = 0.5;
 /// See [`WHEEL_SLIP_LIMIT`] [s].
 pub const WHEEL_HOLD_S: f64 = 0.2;
 
+/// Which wheels slide at this sample: slip beyond ±[`WHEEL_SLIP_LIMIT`].
+#[inline(always)]
+pub(super) fn sliding(o: &Observation) -> [bool; 4] {
+    o.slip.map(|k| k.abs() > WHEEL_SLIP_LIMIT)
+}
+
 /// Watches the wheels' slip sample by sample.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct WheelWatch {
@@ -24,7 +30,7 @@ impl WheelWatch {
     /// Watches one sample; `Some` when a wheel has been locked or spinning for `hold`
     /// samples: the reason, the first such sample and the wheels that slid.
     pub fn watch(&mut self, o: &Observation, hold: u64) -> Option<(StopReason, u64, [bool; 4])> {
-        let sliding = o.slip.map(|k| k.abs() > WHEEL_SLIP_LIMIT);
+        let sliding = sliding(o);
         if !o.active || !sliding.iter().any(|&w| w) {
             self.since = None;
             return None;

@@ -118,11 +118,11 @@ impl Phase {
             Phase::Stopped => (
                 "Stop",
                 "The run ends. At a clean understeer peak (the car steady there, no wheel locked \
-                 or spun on the ramp) the ramp's a_y peak is the limit, corrected for side slip. Any other end of the ramp (an \
-                 instability, the steering limit, a peak the car was not steady at) is decided by \
-                 the held-steering tests of the stability search below; the reference procedure, \
-                 which has none, scores the ramp itself. A run stopped before the ramp has no \
-                 limit.",
+                 or spun on the ramp) the ramp's a_y peak is the limit, corrected for side \
+                 slip. Any other end of the ramp (an instability, the steering limit, a peak the \
+                 car was not steady at) is decided by the held-steering tests of the stability \
+                 search below; the reference procedure, which has none, scores the ramp itself. \
+                 A run stopped before the ramp has no limit.",
             ),
             Phase::Hold => (
                 "Held-steering tests",
