@@ -215,6 +215,66 @@ fn a_ramp_peak_where_a_wheel_then_locks_is_not_the_limit() {
     }
 }
 
+/// Below 9 m/s the ramp's δ̇ = (1 m/s³)/κ is large (0.128 rad/s at 5 m/s), and its start
+/// made the side-slip rate jump: the yaw-error-rate rule fired 40 ms into the ramp, and the
+/// search held only below the ramp's end (a_y cosβ 0.052 m/s² at 5 m/s, 0.128 at 8). The car
+/// holds every δ up to where its steering actuator stops, and more δ changes nothing: an
+/// understeer limit. Held from straight running at 0.5 ms, δ = 1 rad raised in 4 s.
+#[test]
+fn at_low_speed_the_limit_is_the_steering_limit_the_car_holds() {
+    let mut fine = mf52();
+    fine.maneuver.dt_s = 0.0005;
+    let model = OcdModel::builtin("ocd-mf52").unwrap();
+    for v in [5.0, 7.0] {
+        let t = target(v, 9.81, 0.0);
+        let (r, _) = sweep::run_single(&mf52(), &t).unwrap();
+        let reported = r.ay_vf_mps2.unwrap();
+        let spec = HeldSpec::default();
+        let h = held_steering(&model, &t, &fine.maneuver, &fine.drive, &spec, 1.0);
+        eprintln!(
+            "v {v}: {:?} {:?} {reported:.5}; held at 1 rad {:.5} (steady {})",
+            r.status, r.stop_reason, h.ay_vf_mps2, h.steady
+        );
+        assert!(h.steady && h.stop.is_none(), "{h:?}");
+        assert_eq!(r.status, Status::Understeer, "{r:?}");
+        assert!(
+            matches!(
+                r.stop_reason,
+                StopReason::PeakFound | StopReason::SteeringLimit
+            ),
+            "{r:?}"
+        );
+        assert!(
+            ((reported - h.ay_vf_mps2) / h.ay_vf_mps2).abs() < 1e-3,
+            "v {v}: reported {reported}, held {}",
+            h.ay_vf_mps2
+        );
+    }
+}
+
+/// `gggv verify` agrees with the steering limit at 5 m/s, and rejects the limit the ramp's
+/// start used to give there (0.0518 m/s² at δ = 0.00664 rad, every hold steady, no δ the car
+/// left): twice that δ holds twice the a_y.
+#[test]
+fn verify_rejects_a_limit_whose_branch_goes_on() {
+    let t = target(5.0, 9.81, 0.0);
+    let (_, c) = verify_model("ocd-mf52", &t, |_| {});
+    assert!(c.agrees, "{}", c.verdict);
+    let (_, c) = verify_model("ocd-mf52", &t, |r| {
+        let run = &mut r.runs[0];
+        let limit = run.limit.as_mut().expect("a limit");
+        assert_eq!(limit.method, gggv::maneuver::LimitMethod::StabilitySearch);
+        limit.bracket_rad = Some([Some(0.00664), None]);
+        limit.delta_rad = 0.00664;
+        run.ay_vf_mps2 = Some(0.0518);
+    });
+    assert!(
+        !c.agrees && c.verdict.contains("the branch goes on above the limit"),
+        "{}",
+        c.verdict
+    );
+}
+
 /// The largest real part of the eigenvalues of the model's continuous equations at its
 /// state, positions and yaw angle left out (they feed nothing back).
 fn growth_rate(m: &OcdModel) -> (f64, f64) {
@@ -483,16 +543,28 @@ fn held_mf_simple(t: &Target, delta: f64, rate: f64) -> gggv::maneuver::Held {
 
 /// `gggv verify` of the one run at `t` (ocd-mf-simple): the run and its check.
 fn verify_one(t: &Target) -> (gggv::maneuver::RunResult, gggv::verify::RunCheck) {
-    let mut setup = Setup::from_text("{}", "test", Some("ocd-mf-simple"), None).unwrap();
+    let (result, c) = verify_model("ocd-mf-simple", t, |_| {});
+    (result.runs[0].clone(), c)
+}
+
+/// The sweep of the one point `t` on `model`, and `gggv verify`'s check of its run after
+/// `edit` changed the result.
+fn verify_model(
+    model: &str,
+    t: &Target,
+    edit: impl FnOnce(&mut sweep::SweepResult),
+) -> (sweep::SweepResult, gggv::verify::RunCheck) {
+    let mut setup = Setup::from_text("{}", "test", Some(model), None).unwrap();
     setup.grid.v = Range::single(t.v_mps);
     setup.grid.gz = Range::single(t.gz_mps2);
     setup.grid.ax = Range::single(t.ax_mps2);
     setup.grid.insert_zero_ax = false;
-    let result = sweep::run_setup(&setup, &sweep::Hooks::default()).unwrap();
+    let mut result = sweep::run_setup(&setup, &sweep::Hooks::default()).unwrap();
+    edit(&mut result);
     let checks = gggv::verify::verify(&result, &HeldSpec::default(), false, &|_, _| {}).unwrap();
     let c = checks.into_iter().next().expect("one feasible run");
     eprintln!("verify: {}", c.verdict);
-    (result.runs[0].clone(), c)
+    (result, c)
 }
 
 /// The front-left wheel: the inner front wheel of these left turns.

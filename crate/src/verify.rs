@@ -45,6 +45,11 @@
 //!   limit's δ; the largest steady a_y cosβ of the scan must be within [`AY_SHARE`] of the
 //!   reported one.
 //!
+//! Where the search held no δ the car left (its bracket has no top: every hold was steady,
+//! e.g. up to the steering's limit), a hold at [`ABOVE_FACTOR`] times the largest steady δ
+//! (at most the steering's limit) must not be steady with more than [`AY_SHARE`] above the
+//! reported a_y cosβ.
+//!
 //! With `detached` (`gggv verify --detached`) a limit from the stability search is also held
 //! at [`DETACHED_SCAN`] times its largest steady δ, raised in 4 s from straight running (not
 //! at the ramp's rate: steering slowly there leaves the branch at its fold). A steady state
@@ -89,11 +94,22 @@ enum Role {
     Scan,
     /// A hold far above the fold, raised in 4 s: a detached stable branch?
     Detached,
+    /// Where the search held no δ the car left, a hold at [`ABOVE_FACTOR`] times the largest
+    /// steady δ (at most the steering's limit): must not hold more than [`AY_SHARE`] above
+    /// the reported a_y cosβ.
+    Above,
     /// Where the held test at the largest steady δ could not confirm the state (a wheel
     /// locked or spun, or it did not settle within the hold), a hold just below it: at the δ
     /// where the search's steady holds put a_y cosβ at [`MARGIN_SHARE`] below the reported.
     Margin,
 }
+
+/// Where the search's bracket has no top, the check holds this multiple of its largest
+/// steady δ: a search that never held a δ the car left has not shown where the branch ends
+/// (MF52 below 9 m/s before the ramp's start was mended: every hold below the ramp's end
+/// was steady, the limit 0.052 m/s² at v = 5, while twice that δ holds twice the a_y and the
+/// car holds 2.30 at the steering's limit).
+const ABOVE_FACTOR: f64 = 2.0;
 
 /// How far below the reported a_y cosβ the margin hold is placed (half of [`AY_SHARE`]).
 pub const MARGIN_SHARE: f64 = 0.005;
@@ -138,7 +154,7 @@ pub enum Below {
 
 /// The held tests of run `run`, or none for a run that is not feasible; with `detached`,
 /// the scan for a detached branch too.
-fn tasks(run: usize, r: &RunResult, detached: bool) -> Vec<Task> {
+fn tasks(run: usize, r: &RunResult, detached: bool, delta_max: f64) -> Vec<Task> {
     let Some(limit) = r.limit.as_ref().filter(|_| r.status.is_feasible()) else {
         return Vec::new();
     };
@@ -151,6 +167,8 @@ fn tasks(run: usize, r: &RunResult, detached: bool) -> Vec<Task> {
             // it was found.
             lo.filter(|&lo| limit.delta_rad < lo)
                 .map(|_| (Role::Scan, limit.delta_rad)),
+            lo.filter(|&lo| hi.is_none() && lo < delta_max)
+                .map(|lo| (Role::Above, (ABOVE_FACTOR * lo).min(delta_max))),
         ]
         .into_iter()
         .flatten()
@@ -294,6 +312,13 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
                 }
             )),
             Role::Margin => {}
+            Role::Above if h.steady && h.ay_vf_mps2 > (1.0 + AY_SHARE) * reported => {
+                problems.push(format!(
+                    "δ = {:.6} rad ({ABOVE_FACTOR} × the largest steady; the search held no δ the car left) is steady held at a_y cosβ = {:.4} m/s²: the branch goes on above the limit",
+                    t.delta_rad, h.ay_vf_mps2
+                ))
+            }
+            Role::Above => {}
         }
     }
     // Above the largest steady δ the branch has ended: a steady hold there is another state
@@ -353,7 +378,7 @@ pub fn verify(
         .runs
         .iter()
         .enumerate()
-        .flat_map(|(i, r)| tasks(i, r, detached))
+        .flat_map(|(i, r)| tasks(i, r, detached, result.setup.maneuver.stop.delta_max_rad))
         .collect();
     let total = std::sync::atomic::AtomicUsize::new(all.len());
     let counter = std::sync::atomic::AtomicUsize::new(0);

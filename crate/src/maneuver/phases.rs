@@ -79,6 +79,8 @@ pub(super) struct Counts {
     pub settle_max: u64,
     /// Samples of the check with the torque held fixed.
     pub check: u64,
+    /// Ramp samples before its yaw-error-rate rule is armed.
+    pub ramp_arm: u64,
 }
 
 impl Counts {
@@ -95,10 +97,20 @@ impl Counts {
             wheel_hold: s.steps(WHEEL_HOLD_S).max(1),
             settle_max: s.steps(s.settle.max_s),
             check: s.steps(CHECK_S).max(4),
+            ramp_arm: s.steps(RAMP_ARM_S),
         }
     }
 }
 
+/// Time from the ramp's start before gggv's ramp stops on the yaw-error rate [s]. The step
+/// from a held δ to δ̇ = (1 m/s³)/κ starts a transient of the steering and the side slip
+/// (a_y = v (ψ̇ + β̇), so the yaw error is the side-slip rate, and at low speed the kinematic
+/// side slip β ≈ l_r a_y / v² makes it (l_r / v²)·(1 m/s³)): MF52 at v = 5 m/s, g̃ = 9.81,
+/// a_x = 0 (δ̇ = 0.128 rad/s): ė peaks at 0.33 rad/s² 0.15 s into the ramp and is below
+/// 0.04 rad/s² after 0.3 s, while the yaw error itself levels off at 0.056 rad/s; the rule
+/// fired 40 ms into the ramp, at a_y 0.09 m/s², while the car holds 2.30 m/s² at the steering
+/// limit. The yaw-error rule itself stays armed, and the stability search judges the limit.
+const RAMP_ARM_S: f64 = 0.5;
 /// Length of the settle check with the torque held fixed [s].
 const CHECK_S: f64 = 2.0;
 /// An a_x oscillation smaller than this [m/s², peak to peak] at the end of the check has

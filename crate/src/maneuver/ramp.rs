@@ -32,6 +32,8 @@ pub(super) struct Ramp<M> {
     /// Reference scoring: the last stable sample at the first sample with e > `stop.yaw_err_max_radps`.
     flagged: Option<Option<LimitSample>>,
     no_increase: u64,
+    /// Samples of the ramp so far.
+    samples: u64,
     /// A wheel locked or spun at some sample of the ramp: its a_y peak is then no clean
     /// understeer peak (MF52 v = 20, g̃ = 24.5, a_x = −28: the braked inner front wheel passes
     /// its force peak as the turn unloads it, and locks just after the ramp's a_y peak).
@@ -51,6 +53,7 @@ impl<M: VehicleModel> Ramp<M> {
             last_stable: None,
             flagged: None,
             no_increase: 0,
+            samples: 0,
             slid: false,
             snaps: Vec::new(),
             snap_every: n.snap_every,
@@ -103,6 +106,7 @@ impl<M: VehicleModel> Ramp<M> {
             delta: self.delta,
         };
         self.slid |= o.wheel_slid;
+        self.samples += 1;
         if self.running_max.is_none_or(|m| here.ay_vf > m.ay_vf) {
             self.running_max = Some(here);
         }
@@ -111,8 +115,9 @@ impl<M: VehicleModel> Ramp<M> {
         }
         match s.ramp.scoring {
             Scoring::LastStable => {
+                let armed = self.samples > n.ramp_arm;
                 if o.yaw_err > s.stop.yaw_err_max_radps
-                    || o.yaw_err_rate > s.stop.yaw_err_rate_detect_radps2
+                    || (armed && o.yaw_err_rate > s.stop.yaw_err_rate_detect_radps2)
                 {
                     return Err(RampEnd {
                         reason: StopReason::Instability,

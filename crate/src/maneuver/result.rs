@@ -152,6 +152,15 @@ fn after_ramp<M: VehicleModel>(
     detail.bracket_rad = Some([found.bracket.0, found.bracket.1]);
     let fold = accepted_fold(&found, s.search.fold_max_share);
     detail.holds = found.holds;
+    // More steering held the same state: the steering reached its limit (at low speed the
+    // ramp's steering runs into its actuator's, and the sudden stop of the side-slip rate
+    // trips the yaw-error rule), whatever stop rule ended the ramp; no fold is fitted to
+    // holds of one state.
+    let (status, reason, fold) = if found.same_state {
+        (Status::Understeer, StopReason::SteeringLimit, None)
+    } else {
+        (status, reason, fold)
+    };
     let (status, reason, limit) = match (found.cancelled, found.best) {
         (true, _) => (Status::Failed, StopReason::Cancelled, None),
         // No held δ was steady: the car holds straight running (it settled) but no turn,

@@ -32,6 +32,9 @@ pub(super) struct Found {
     /// The fold at the top of the final bracket, fitted to the steady holds nearest below
     /// it ([`fold_fit`]).
     pub fold_fit: Option<FoldFit>,
+    /// Two steady holds more than [`SAME_STATE_DELTA_SHARE`] apart in δ held the same
+    /// state: the steering no longer reaches the wheels (its actuator's limit).
+    pub same_state: bool,
     /// Set when the run was cancelled.
     pub cancelled: bool,
 }
@@ -123,6 +126,19 @@ impl Branch {
 /// and called a car `no_steady_state` that holds a_y cosβ ≈ 0.5 m/s² beside two that do.
 const NONE_STEADY_HOLDS: usize = 8;
 
+/// Steady holds this far apart in δ (a share of the larger) that hold the same state show
+/// that the steering no longer reaches the wheels, and the search stops. The same state: a_y cosβ
+/// moves less than [`SAME_STATE_SENSITIVITY`] times in proportion to δ, and β less than that
+/// times Δδ. MF52 at v = 5 m/s, g̃ = 9.81, a_x = 0: the steering actuator stops at 0.300 rad,
+/// and holds of 0.3036 and 0.3070 rad (1.1 % apart) give a_y cosβ 2.295197 and 2.295211 m/s²
+/// (6e-6 apart), β 0.13220633 and 0.13220628 rad. Where the steering reaches the wheels, a_y
+/// or β follows δ at first order: near MF52's folds, e.g. v = 30, g̃ = 12, a_x = −18.8, two
+/// holds 8 % apart in δ give a_y cosβ within 0.07 % (a_y peaks between them) but β 6.7e-6 rad
+/// apart, 0.04 Δδ.
+const SAME_STATE_DELTA_SHARE: f64 = 0.01;
+/// How little the state of [`SAME_STATE_DELTA_SHARE`] follows δ.
+const SAME_STATE_SENSITIVITY: f64 = 0.01;
+
 /// The steady holds' end states, for the next hold to start from.
 struct Start<M> {
     delta: f64,
@@ -149,6 +165,8 @@ struct Search<M> {
     /// The ramp's first saved δ and the δ it ended at.
     d0: f64,
     delta_end: f64,
+    /// Two steady holds held the same state ([`SAME_STATE_DELTA_SHARE`]).
+    same_state: bool,
 }
 
 impl<M: VehicleModel> Search<M> {
@@ -194,6 +212,14 @@ impl<M: VehicleModel> Search<M> {
     /// Takes a hold of δ in.
     fn tell(&mut self, delta: f64, test: HoldTest, end: Plant<M>, q: f64) {
         if test.verdict == Verdict::Steady {
+            let (ay, beta) = (test.ay_vf_mps2, test.beta_rad);
+            self.same_state |= self.branch.steady_beta.iter().any(|&(d, a, b)| {
+                let dd = (delta - d).abs();
+                let share = dd / delta.abs().max(d.abs());
+                share > SAME_STATE_DELTA_SHARE
+                    && (ay - a).abs() <= SAME_STATE_SENSITIVITY * share * ay.abs().max(a.abs())
+                    && (beta - b).abs() <= SAME_STATE_SENSITIVITY * dd
+            });
             self.branch.add(test, q);
             self.starts.push(Start { delta, plant: end });
         } else {
@@ -240,6 +266,9 @@ impl<M: VehicleModel> Search<M> {
                 && ghost.is_none_or(|g| f.ay_vf <= g * (1.0 + h.fit_rel_tol))
         });
         let last_fit = self.last_fit;
+        if self.same_state {
+            return None;
+        }
         let next = match lo {
             // Nothing steady yet: halve the distance to the ramp's first saved state.
             None => {
@@ -342,6 +371,7 @@ pub(super) fn search<M: VehicleModel>(
         best: None,
         bracket: (None, None),
         fold_fit: None,
+        same_state: false,
         cancelled: false,
     };
     if snaps.is_empty() {
@@ -358,6 +388,7 @@ pub(super) fn search<M: VehicleModel>(
         starts: Vec::new(),
         d0,
         delta_end,
+        same_state: false,
     };
     // The first hold: where the ramp's a_y cosβ first reached 90 % of its limit value.
     let first = snaps
@@ -400,5 +431,6 @@ pub(super) fn search<M: VehicleModel>(
     if !found.cancelled {
         found.fold_fit = search.fold(cx);
     }
+    found.same_state = search.same_state;
     found
 }

@@ -359,7 +359,12 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
     /// v = 10…40 m/s, g̃ = 9.81…34.3 m/s²: stable at 1 ms and unstable at 2 ms at v = 10,
     /// g̃ = 34.3, where ω₀ = 250 rad/s and σ = 17 s⁻¹; stable at 2 ms and unstable at 4 ms
     /// at v = 20, g̃ = 34.3). Overdamped wheels (σ > ω₀) are far inside the stable region at
-    /// any step gggv allows.
+    /// any step gggv allows. Below 10 m/s the stable step falls faster than this estimate (in
+    /// proportion to v, as T_x stops shrinking), so it is scaled by v / 10 there: MF52 at
+    /// v = 7, g̃ = 14.7, a_x = −10, δ = 0.2695 rad held from straight running, substeps of a
+    /// third of the estimate let the braked inner front wheel's slip oscillate, growing from
+    /// about 18 s on (a_y cosβ swinging ±0.7 m/s² by 40 s), while 0.7/3 and 1/6 of it, and
+    /// 0.5 ms steps, hold a_y cosβ = 3.9327 m/s² to within 1e-4.
     fn stable_step_s(&mut self) -> f64 {
         let d = &self.report.dynamics;
         let (fz, v_x, lambda) = (d.fz_n, d.v_x_mps, self.external.lambda_mue);
@@ -383,6 +388,11 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
                 h = h.min(6.0 * sigma / w2);
             }
         }
+        let h = if v_x.abs() < 10.0 {
+            h * v_x.abs() / 10.0
+        } else {
+            h
+        };
         self.stable_step = StableStep {
             fz_n: fz,
             v_x_mps: v_x,
