@@ -262,6 +262,40 @@ impl Params {
         }
     }
 
+    /// The slowest speed [m/s] at which the model takes the virtual force that emulates
+    /// a_x in full, where it has one ([`ocd::MIN_LOADED_SPEED_MPS`]); below it only a_x = 0
+    /// is run.
+    pub fn min_loaded_speed_mps(&self) -> Option<f64> {
+        match self {
+            Params::Validation(_) => None,
+            Params::Ocd(_) => Some(ocd::MIN_LOADED_SPEED_MPS),
+        }
+    }
+
+    /// Refuses a speed `v` below [`Params::min_loaded_speed_mps`] with a_x ≠ 0 (`name` is the
+    /// setting's).
+    pub fn check_loaded_speed(
+        &self,
+        name: &str,
+        v: impl std::fmt::Display,
+        v_min_run: f64,
+        ax_zero: bool,
+    ) -> Result<()> {
+        match self.min_loaded_speed_mps() {
+            Some(v_min) if v_min_run < v_min && !ax_zero => Err(Error::invalid(
+                name,
+                v,
+                format!(
+                    "the double-track model fades its external forces below v_x = 7 m/s (OCD \
+                     spec §4.9), so the virtual force F_x,ext = −m·a_x that emulates a_x does not \
+                     act in full there: speeds must be at least {v_min} m/s on this model where \
+                     a_x ≠ 0"
+                ),
+            )),
+            _ => Ok(()),
+        }
+    }
+
     /// Validates the parameters, builds the model (its friction scale μ applied to `axles`)
     /// and hands it to `visitor` as its own type: the one dispatch of a sweep.
     pub fn build<V: ModelVisitor>(&self, axles: FrictionAxles, visitor: V) -> Result<V::Output> {

@@ -128,8 +128,11 @@ impl Setup {
 
     /// Checks everything; the error names the first bad field.
     pub fn validate(&self) -> Result<()> {
-        self.model_params()?.validate(self.grid.mu_axles)?;
+        let params = self.model_params()?;
+        params.validate(self.grid.mu_axles)?;
         self.grid.validate()?;
+        let ax_zero = self.grid.ax.min == 0.0 && self.grid.ax.max == 0.0;
+        params.check_loaded_speed("grid.v", self.grid.v, self.grid.v.min, ax_zero)?;
         self.maneuver.validate()?;
         self.drive.validate()
     }

@@ -209,6 +209,15 @@ mod tests {
             ),
             (
                 Options {
+                    model: Some("ocd-mf52".into()),
+                    v: Some(Range::new(5.0, 9.0, 3)),
+                    ..Options::default()
+                },
+                "invalid grid.v = 5:9:3: the double-track model fades its external forces below \
+                 v_x = 7 m/s",
+            ),
+            (
+                Options {
                     sets: vec!["validation.mass=1".into()],
                     ..Options::default()
                 },
@@ -225,5 +234,13 @@ mod tests {
             let e = Setup::from_options(&o).unwrap_err().to_string();
             assert!(e.starts_with(says), "{e}");
         }
+        // Below 7.5 m/s the double-track model runs a_x = 0 only (the virtual force is 0).
+        let o = Options {
+            model: Some("ocd-mf52".into()),
+            v: Some(Range::new(5.0, 9.0, 3)),
+            ax: Some(Range::single(0.0)),
+            ..Options::default()
+        };
+        assert!(Setup::from_options(&o).is_ok());
     }
 }

@@ -411,6 +411,12 @@ pub fn run_single(setup: &Setup, target: &Target) -> Result<(RunResult, TimeSeri
             format!("speeds must be > 1 m/s and at most {V_MAX_MPS} m/s"),
         ));
     }
+    setup.model_params()?.check_loaded_speed(
+        "v",
+        target.v_mps,
+        target.v_mps,
+        target.ax_mps2 == 0.0,
+    )?;
     if target.gz_mps2 <= 0.0 || target.gz_mps2 > GZ_MAX_MPS2 {
         return Err(Error::invalid(
             "gz",

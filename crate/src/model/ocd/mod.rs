@@ -35,6 +35,14 @@ pub mod steering;
 pub mod table;
 pub mod tire;
 
+/// The slowest speed [m/s] at which a grid point with a_x ≠ 0 is run on the double-track
+/// model: its external planar forces fade in between v_x = 2 and 7 m/s (spec §4.9, k_ls =
+/// clamp(0.2 (v_x − 2), 0, 1)), so below 7 m/s the virtual force F_x,ext = −m·a_x that
+/// emulates a_x acts only in part (60 % at v_x = 5: a run at a_x = −10 would be one at −6,
+/// and MF52 at v = 5, g̃ = 4.9 holds a_y cosβ 1.45 m/s² there while at 7 and 9 m/s its wheels
+/// lock). 7.5 m/s keeps v_x = v cosβ above 7 for |β| up to 0.36 rad.
+pub const MIN_LOADED_SPEED_MPS: f64 = 7.5;
+
 pub use aero::{AeroKind, AeroModel, DefaultAero, RideHeightAero};
 pub use external::ExternalInfluences;
 pub use model::{Ocd, Report};
