@@ -252,6 +252,23 @@ fn at_low_speed_the_limit_is_the_steering_limit_the_car_holds() {
     }
 }
 
+/// Near a flat fold the largest steady δ converges more slowly than verify's 60 s hold:
+/// MF52 v = 80, g̃ = 4.9, a_x = −12 (δ ≈ 2e-4 rad) moves more than the tolerances over the
+/// last 15 s of 60 s, and held 300 s from straight running it is steady, within 1 % of the
+/// reported fold.
+#[test]
+fn verify_holds_a_flat_fold_longer_before_it_judges() {
+    let t = target(80.0, 4.9, -12.0);
+    let (result, c) = verify_model("ocd-mf52", &t, |_| {});
+    let reported = result.runs[0].ay_vf_mps2.unwrap();
+    assert!(c.agrees && c.settled_late, "{}", c.verdict);
+    let held = c.held_ay_vf_mps2.unwrap();
+    assert!(
+        ((held - reported) / reported).abs() < 0.01,
+        "{held} {reported}"
+    );
+}
+
 /// `gggv verify` agrees with the steering limit at 5 m/s, and rejects the limit the ramp's
 /// start used to give there (0.0518 m/s² at δ = 0.00664 rad, every hold steady, no δ the car
 /// left): twice that δ holds twice the a_y.

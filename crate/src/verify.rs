@@ -45,6 +45,11 @@
 //!   limit's δ; the largest steady a_y cosβ of the scan must be within [`AY_SHARE`] of the
 //!   reported one.
 //!
+//! Where the held test at the largest steady δ does not settle within its hold and no wheel
+//! went, the same δ is held again for [`LONG_HOLD_S`]: near a fold the slow mode converges
+//! that slowly. Steady then (by the same tolerances over the same window), it confirms the
+//! state, and the check says so.
+//!
 //! Where the search held no δ the car left (its bracket has no top: every hold was steady,
 //! e.g. up to the steering's limit), a hold at [`ABOVE_FACTOR`] times the largest steady δ
 //! (at most the steering's limit) must not be steady with more than [`AY_SHARE`] above the
@@ -98,6 +103,13 @@ enum Role {
     /// steady δ (at most the steering's limit): must not hold more than [`AY_SHARE`] above
     /// the reported a_y cosβ.
     Above,
+    /// Where the held test at the largest steady δ did not settle within its hold (no wheel
+    /// went), the same δ held [`LONG_HOLD_S`]: a state on a flat fold converges that slowly.
+    Long,
+    /// The largest δ the search left undecided between the largest steady δ and the limit's
+    /// δ (a fold fitted above it), held [`LONG_HOLD_S`]: where steady, a steady state nearer
+    /// the fold, compared like the others.
+    Undecided,
     /// Where the held test at the largest steady δ could not confirm the state (a wheel
     /// locked or spun, or it did not settle within the hold), a hold just below it: at the δ
     /// where the search's steady holds put a_y cosβ at [`MARGIN_SHARE`] below the reported.
@@ -110,6 +122,12 @@ enum Role {
 /// was steady, the limit 0.052 m/s² at v = 5, while twice that δ holds twice the a_y and the
 /// car holds 2.30 at the steering's limit).
 const ABOVE_FACTOR: f64 = 2.0;
+
+/// How long the second hold at a largest steady δ that did not settle within the first is
+/// held [s]. Near a fold the slow mode's time constant grows as 1/√(δ_f − δ): MF52 at v = 70,
+/// g̃ = 24.5, a_x = −28 the search's δ = 0.0049651 rad, 60 s from straight running, still
+/// moves; held 300 s it is steady at a_y cosβ 16.064 m/s², while 0.0049662 leaves.
+pub const LONG_HOLD_S: f64 = 300.0;
 
 /// How far below the reported a_y cosβ the margin hold is placed (half of [`AY_SHARE`]).
 pub const MARGIN_SHARE: f64 = 0.005;
@@ -140,6 +158,8 @@ pub struct RunCheck {
     /// Where the check agrees by its margin hold: why the limit's own state was not
     /// confirmed.
     pub confirmed_below: Option<Below>,
+    /// The largest steady δ settled only when held [`LONG_HOLD_S`].
+    pub settled_late: bool,
 }
 
 /// Why a held test at the largest steady δ cannot confirm the limit's own state.
@@ -169,6 +189,19 @@ fn tasks(run: usize, r: &RunResult, detached: bool, delta_max: f64) -> Vec<Task>
                 .map(|_| (Role::Scan, limit.delta_rad)),
             lo.filter(|&lo| hi.is_none() && lo < delta_max)
                 .map(|lo| (Role::Above, (ABOVE_FACTOR * lo).min(delta_max))),
+            lo.and_then(|lo| {
+                limit
+                    .holds
+                    .iter()
+                    .filter(|h| {
+                        h.verdict == crate::maneuver::Verdict::Undecided
+                            && h.delta_rad > lo
+                            && h.delta_rad <= limit.delta_rad
+                    })
+                    .map(|h| h.delta_rad)
+                    .max_by(f64::total_cmp)
+            })
+            .map(|d| (Role::Undecided, d)),
         ]
         .into_iter()
         .flatten()
@@ -245,10 +278,37 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
     let confirmed = margin.filter(|(_, h)| {
         h.steady && h.stop.is_none() && ((h.ay_vf_mps2 - reported) / reported).abs() <= AY_SHARE
     });
+    // The largest steady δ held longer, where the first hold did not settle.
+    let held_long = |role| {
+        done.iter()
+            .find(|(t, _)| t.role == role)
+            .map(|(t, h)| (t.delta_rad, *h))
+            .filter(|(_, h)| h.steady && h.stop.is_none())
+    };
+    // The largest steady δ held longer, where the first hold did not settle, and the largest
+    // undecided δ below the fold, held as long: the steadier of the two with more grip.
+    let long = [held_long(Role::Long), held_long(Role::Undecided)]
+        .into_iter()
+        .flatten()
+        .max_by(|a, b| a.1.ay_vf_mps2.total_cmp(&b.1.ay_vf_mps2));
     let mut notes = Vec::new();
     let mut below = None;
+    let mut late = false;
     for (t, h) in done {
         match t.role {
+            Role::Steady if !h.steady && h.stop.is_none() && long.is_some() => {
+                let (d, l) = long.expect("checked");
+                let which = if d == t.delta_rad {
+                    "it".to_string()
+                } else {
+                    format!("δ = {d:.6} rad (undecided in the search)")
+                };
+                late = true;
+                notes.push(format!(
+                    "at a flat fold: δ = {:.6} rad (largest steady) does not settle within the hold; held {LONG_HOLD_S:.0} s {which} is steady at a_y cosβ = {:.4} m/s²",
+                    t.delta_rad, l.ay_vf_mps2
+                ));
+            }
             Role::Steady if !h.steady && confirmed.is_some() => {
                 let (d, m) = confirmed.expect("checked");
                 below = Some(if h.stop.is_some() {
@@ -299,7 +359,7 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
             }
             Role::Scan => {}
             Role::Detached => scan.push(*h),
-            Role::Margin if confirmed.is_none() => problems.push(format!(
+            Role::Margin if confirmed.is_none() && long.is_none() => problems.push(format!(
                 "the margin hold at δ = {:.6} rad ({} % below the limit on the search's holds) {}",
                 t.delta_rad,
                 100.0 * MARGIN_SHARE,
@@ -319,6 +379,10 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
                 ))
             }
             Role::Above => {}
+            Role::Long | Role::Undecided if h.steady && h.stop.is_none() => {
+                steady_ay = Some(steady_ay.map_or(h.ay_vf_mps2, |a: f64| a.max(h.ay_vf_mps2)));
+            }
+            Role::Long | Role::Undecided => {}
         }
     }
     // Above the largest steady δ the branch has ended: a steady hold there is another state
@@ -361,6 +425,7 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
         holds: done.iter().map(|(_, h)| *h).collect(),
         detached: crate::maneuver::detached::branch_of(reported, &scan),
         confirmed_below: below.filter(|_| problems.is_empty()),
+        settled_late: late && problems.is_empty(),
     }
 }
 
@@ -388,6 +453,10 @@ pub fn verify(
         // The detached scan steers quickly (4 s), the others at most at the ramp's rate.
         let spec = match t.role {
             Role::Detached => crate::maneuver::detached::spec(),
+            Role::Long | Role::Undecided => HeldSpec {
+                hold_s: LONG_HOLD_S,
+                ..spec.at_rate(t.delta_rad, r.delta_rate_radps)
+            },
             _ => spec.at_rate(t.delta_rad, r.delta_rate_radps),
         };
         let h = model.held(&result.setup, &r.target, &spec, t.delta_rad);
@@ -403,11 +472,20 @@ pub fn verify(
             _ => groups.push(vec![(*t, h)]),
         }
     }
-    // The second pass: a margin hold where the largest steady δ could not be confirmed.
+    // The second pass: a margin hold where the largest steady δ could not be confirmed, and
+    // a longer hold where it did not settle.
     let margin: Vec<(usize, Task)> = groups
         .iter()
         .enumerate()
-        .filter_map(|(g, done)| margin_task(&result.runs[done[0].0.run], done).map(|t| (g, t)))
+        .flat_map(|(g, done)| {
+            [
+                margin_task(&result.runs[done[0].0.run], done),
+                long_task(done),
+            ]
+            .into_iter()
+            .flatten()
+            .map(move |t| (g, t))
+        })
         .collect();
     total.fetch_add(margin.len(), std::sync::atomic::Ordering::Relaxed);
     let margin_held: Vec<Held> = margin.par_iter().map(|(_, t)| run_task(t)).collect();
@@ -418,6 +496,16 @@ pub fn verify(
         .iter()
         .map(|done| judge(done[0].0.run, &result.runs[done[0].0.run], done))
         .collect())
+}
+
+/// The longer hold of a run whose held test at the largest steady δ did not settle (no
+/// wheel went): the same δ, held [`LONG_HOLD_S`].
+fn long_task(done: &[(Task, Held)]) -> Option<Task> {
+    let (t, h) = done.iter().find(|(t, _)| t.role == Role::Steady)?;
+    (!h.steady && h.stop.is_none()).then_some(Task {
+        role: Role::Long,
+        ..*t
+    })
 }
 
 /// The margin hold of a run whose held test at the largest steady δ ended at a wheel or

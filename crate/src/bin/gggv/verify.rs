@@ -147,8 +147,17 @@ pub fn command(a: VerifyArgs) -> Result<bool, String> {
     } else {
         String::new()
     };
+    let late = checks.iter().filter(|c| c.settled_late).count();
+    let late = if late > 0 {
+        format!(
+            " ({late} at a flat fold that settles only when held {:.0} s)",
+            verify::LONG_HOLD_S
+        )
+    } else {
+        String::new()
+    };
     println!(
-        "{} feasible runs checked: {} agree{margin}, {} disagree; wrote {}",
+        "{} feasible runs checked: {} agree{margin}{late}, {} disagree; wrote {}",
         checks.len(),
         checks.len() - bad,
         bad,
