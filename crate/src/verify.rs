@@ -48,7 +48,9 @@
 //! Where the held test at the largest steady δ does not settle within its hold and no wheel
 //! went, the same δ is held again for [`LONG_HOLD_S`]: near a fold the slow mode converges
 //! that slowly. Steady then (by the same tolerances over the same window), it confirms the
-//! state, and the check says so.
+//! state, and the check says so. The largest δ the search left undecided between the
+//! largest steady δ and a fold fitted above it is held [`LONG_HOLD_S`] too; where steady, its
+//! a_y cosβ is compared like the others' (the larger steady a_y cosβ counts).
 //!
 //! Where the search held no δ the car left (its bracket has no top: every hold was steady,
 //! e.g. up to the steering's limit), a hold at [`ABOVE_FACTOR`] times the largest steady δ
@@ -278,7 +280,7 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
     let confirmed = margin.filter(|(_, h)| {
         h.steady && h.stop.is_none() && ((h.ay_vf_mps2 - reported) / reported).abs() <= AY_SHARE
     });
-    // The largest steady δ held longer, where the first hold did not settle.
+    // The hold of `role`, where it settled with every wheel rolling.
     let held_long = |role| {
         done.iter()
             .find(|(t, _)| t.role == role)
