@@ -262,18 +262,9 @@ impl Params {
         }
     }
 
-    /// The slowest speed [m/s] at which the model takes the virtual force that emulates
-    /// a_x in full, where it has one ([`ocd::MIN_LOADED_SPEED_MPS`]); below it only a_x = 0
-    /// is run.
-    pub fn min_loaded_speed_mps(&self) -> Option<f64> {
-        match self {
-            Params::Validation(_) => None,
-            Params::Ocd(_) => Some(ocd::MIN_LOADED_SPEED_MPS),
-        }
-    }
-
-    /// Refuses a speed `v` below [`Params::min_loaded_speed_mps`] with a_x ≠ 0 (`name` is the
-    /// setting's).
+    /// Refuses a speed below the slowest at which the model takes the virtual force that
+    /// emulates a_x in full, where it has one ([`ocd::MIN_LOADED_SPEED_MPS`]), unless a_x is
+    /// 0 (no virtual force): `v` is the setting `name`'s value, `v_min_run` its slowest run.
     pub fn check_loaded_speed(
         &self,
         name: &str,
@@ -281,7 +272,11 @@ impl Params {
         v_min_run: f64,
         ax_zero: bool,
     ) -> Result<()> {
-        match self.min_loaded_speed_mps() {
+        let v_min = match self {
+            Params::Validation(_) => None,
+            Params::Ocd(_) => Some(ocd::MIN_LOADED_SPEED_MPS),
+        };
+        match v_min {
             Some(v_min) if v_min_run < v_min && !ax_zero => Err(Error::invalid(
                 name,
                 v,

@@ -243,6 +243,10 @@ impl<M: VehicleModel> Search<M> {
 
     /// The next δ to hold after one at `delta`, or `None` when the search is done.
     fn next(&mut self, delta: f64, cx: &Ctx<'_>) -> Option<f64> {
+        // More steering holds the same state: nothing above it to look for.
+        if self.same_state {
+            return None;
+        }
         let h = &cx.s.search;
         let (hi, d0, ghost) = (self.hi, self.d0, self.ghost);
         let steady = &self.branch.steady;
@@ -266,9 +270,6 @@ impl<M: VehicleModel> Search<M> {
                 && ghost.is_none_or(|g| f.ay_vf <= g * (1.0 + h.fit_rel_tol))
         });
         let last_fit = self.last_fit;
-        if self.same_state {
-            return None;
-        }
         let next = match lo {
             // Nothing steady yet: halve the distance to the ramp's first saved state.
             None => {
