@@ -26,8 +26,9 @@ fn ay_at(setup: &Setup, gz: f64) -> f64 {
 
 /// The reference implementation reports a_y·cosβ = 12.668517 for MF52 / DEFAULT at v = 40,
 /// g̃ = 9.81, a_x = 0, 4 ms, RWD, brake balance 0.6 (12.668533 at 1 ms). Its 4 ms is a plain
-/// step: with the step check off gggv gives its number; with the default check
-/// (`integration.step_tol` = 0.0125) the 4 ms run takes the substeps that give the 1 ms one.
+/// step with the wheel-speed lag: with the step check off and the lag on gggv gives its
+/// number; with the default check (`integration.step_tol` = 0.0125) and without the lag
+/// (gggv's), the 4 ms run gives the 1 ms one.
 #[test]
 fn mf52_single_run_matches_the_reference() {
     let mut setup = mf52(0.004);
@@ -42,6 +43,7 @@ fn mf52_single_run_matches_the_reference() {
         "{ay} (the reference at 1 ms)"
     );
     setup.maneuver.integration.step_tol = 0.0;
+    setup.maneuver.integration.lagged_wheel_speeds = true;
     let plain = ay_at(&setup, 9.81);
     assert!(
         (plain / 12.668517 - 1.0).abs() < 1e-6,
@@ -119,10 +121,12 @@ fn mf52_sweep_is_deterministic_and_closed() {
     );
 }
 
-/// `ocd-linear` diverges with its default parameters: its runs are `failed`, never a limit.
+/// `ocd-linear` integrated as upstream does (the wheel-speed lag, spec §1.4) diverges with its
+/// default parameters: its runs are `failed`, never a limit.
 #[test]
 fn a_diverging_model_is_reported_failed() {
     let mut setup = Setup::from_text("{}", "test", Some("ocd-linear"), None).unwrap();
+    setup.maneuver.integration.lagged_wheel_speeds = true;
     setup.grid.v = Range::single(40.0);
     setup.grid.gz = Range::single(9.81);
     setup.grid.ax = Range::new(-5.0, 5.0, 3);

@@ -20,7 +20,9 @@
 //! default changes, the link version goes up and older links open with the old value where
 //! they do not give one ([`OLD_DEFAULTS`]): `v4=` links are `v3=` links written after
 //! `maneuver.search.fold_max_share` went from 0.04 to 0.08, `v5=` links `v4=` links written
-//! after `maneuver.integration.step_tol` went from 0.05 to 0.0125 (the gggv procedure's).
+//! after `maneuver.integration.step_tol` went from 0.05 to 0.0125 (the gggv procedure's),
+//! `v6=` links `v5=` links written after `maneuver.integration.lagged_wheel_speeds` went
+//! from on to off (the gggv procedure's).
 
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 use base64::Engine as _;
@@ -35,16 +37,51 @@ use crate::setup::{Setup, OCD_FILE};
 
 /// The share-link format version this build writes (grouped manoeuvre keys, compressed),
 /// and the newest it reads.
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
 
 /// Manoeuvre defaults that changed since an older link version: (the newest link version
 /// written with the old default, the procedure whose default it was or `None` for both,
 /// the settings group, the key, the old default). A link of that version or older that does
 /// not give the key opens with the old default, as the build that wrote it meant.
-pub const OLD_DEFAULTS: &[(u32, Option<Procedure>, &str, &str, f64)] = &[
-    (3, None, "search", "fold_max_share", 0.04),
-    (4, Some(Procedure::Gggv), "integration", "step_tol", 0.05),
+pub const OLD_DEFAULTS: &[(u32, Option<Procedure>, &str, &str, OldDefault)] = &[
+    (
+        3,
+        None,
+        "search",
+        "fold_max_share",
+        OldDefault::Number(0.04),
+    ),
+    (
+        4,
+        Some(Procedure::Gggv),
+        "integration",
+        "step_tol",
+        OldDefault::Number(0.05),
+    ),
+    (
+        5,
+        Some(Procedure::Gggv),
+        "integration",
+        "lagged_wheel_speeds",
+        OldDefault::Switch(true),
+    ),
 ];
+
+/// A default of before ([`OLD_DEFAULTS`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum OldDefault {
+    Number(f64),
+    Switch(bool),
+}
+
+impl From<OldDefault> for Value {
+    fn from(d: OldDefault) -> Self {
+        match d {
+            OldDefault::Number(x) => Value::from(x),
+            OldDefault::Switch(b) => Value::from(b),
+        }
+    }
+}
 
 /// The most bytes a compressed link may inflate to (a bomb is refused, not expanded).
 const MAX_INFLATED: usize = 8 << 20;
@@ -198,7 +235,7 @@ pub fn encode(setup: &Setup, view: &View) -> Result<String> {
     })
 }
 
-/// The fragment (without `#`) of a whole [`Link`]: `v5=` and the compressed JSON.
+/// The fragment (without `#`) of a whole [`Link`]: `v6=` and the compressed JSON.
 pub fn encode_link(link: &Link) -> Result<String> {
     let mut out = payload(&link.setup)?;
     if link.view != View::default() {
@@ -358,7 +395,7 @@ mod tests {
     fn default_setup_gives_a_short_link_that_round_trips() {
         let s = Setup::default();
         let link = encode(&s, &View::default()).unwrap();
-        assert!(link.starts_with("v5=") && link.len() < 90, "{link}");
+        assert!(link.starts_with("v6=") && link.len() < 90, "{link}");
         assert_eq!(decode(&link).unwrap(), (s, View::default()));
     }
 
@@ -368,7 +405,7 @@ mod tests {
         assert_eq!(s.maneuver.search.fold_max_share, 0.08);
         let link = encode(&s, &View::default()).unwrap();
         // The same payload as a version-3 link: written when the default was 0.04.
-        let old = link.replacen("v5=", "v3=", 1);
+        let old = link.replacen("v6=", "v3=", 1);
         let (opened, _) = decode(&old).unwrap();
         assert_eq!(opened.maneuver.search.fold_max_share, 0.04);
         assert_eq!(opened.maneuver.integration.step_tol, 0.05);
@@ -376,9 +413,10 @@ mod tests {
         let mut given = s.clone();
         given.maneuver.search.fold_max_share = 0.06;
         given.maneuver.integration.step_tol = 0.02;
+        given.maneuver.integration.lagged_wheel_speeds = true;
         let old = encode(&given, &View::default())
             .unwrap()
-            .replacen("v5=", "v3=", 1);
+            .replacen("v6=", "v3=", 1);
         assert_eq!(decode(&old).unwrap().0, given);
         let again = encode(&opened, &View::default()).unwrap();
         assert_eq!(decode(&again).unwrap().0, opened);
@@ -390,17 +428,27 @@ mod tests {
         assert_eq!(s.maneuver.integration.step_tol, 0.0125);
         let v4 = encode(&s, &View::default())
             .unwrap()
-            .replacen("v5=", "v4=", 1);
+            .replacen("v6=", "v4=", 1);
         let (opened, _) = decode(&v4).unwrap();
         assert_eq!(opened.maneuver.integration.step_tol, 0.05);
+        assert!(opened.maneuver.integration.lagged_wheel_speeds);
         assert_eq!(opened.maneuver.search.fold_max_share, 0.08);
+        // A version-5 link of the gggv procedure was written when the dynamics saw the
+        // lagged wheel speeds; only that default is its old one.
+        assert!(!s.maneuver.integration.lagged_wheel_speeds);
+        let v5 = encode(&s, &View::default())
+            .unwrap()
+            .replacen("v6=", "v5=", 1);
+        let (opened, _) = decode(&v5).unwrap();
+        assert!(opened.maneuver.integration.lagged_wheel_speeds);
+        assert_eq!(opened.maneuver.integration.step_tol, 0.0125);
         // The reference procedure's step check was off before and is off now.
         let mut r = Setup::default();
         r.maneuver = ManeuverSettings::preset(Procedure::Reference, r.maneuver.dt_s);
         assert_eq!(r.maneuver.integration.step_tol, 0.0);
         let v4 = encode(&r, &View::default())
             .unwrap()
-            .replacen("v5=", "v4=", 1);
+            .replacen("v6=", "v4=", 1);
         assert_eq!(decode(&v4).unwrap().0, r);
     }
 
@@ -453,7 +501,7 @@ mod tests {
         s.ocd.set = car.to_json_map().into_iter().collect();
         s.grid.v = Range::new(30.0, 50.0, 2);
         let link = encode(&s, &View::default()).unwrap();
-        assert!(link.starts_with("v5=") && link.len() < 300, "{link}");
+        assert!(link.starts_with("v6=") && link.len() < 300, "{link}");
         let (back, _) = decode(&link).unwrap();
         assert_eq!(back, s);
         assert_eq!(back.ocd_params().unwrap(), car);
@@ -497,7 +545,7 @@ mod tests {
             compare: Some(a.clone()),
         };
         let text = encode_link(&link).unwrap();
-        assert!(text.starts_with("v5="), "{text}");
+        assert!(text.starts_with("v6="), "{text}");
         assert_eq!(decode_link(&text).unwrap(), link);
         // A bad pinned setup is named as such.
         let json = r#"{"model":"validation","compare":{"validation":{"mass_kg":-1}}}"#;

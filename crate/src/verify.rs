@@ -237,6 +237,21 @@ fn tasks(run: usize, r: &RunResult, detached: bool, delta_max: f64) -> Vec<Task>
 /// the slip of the braked inner front wheel can creep towards its force peak for many
 /// seconds while a_y cosβ and β are still, then the wheel locks; a hold shorter than that
 /// creep takes the passing state for a steady one.
+/// How a held test that was not steady still moved over its window.
+fn motion_words(h: &Held) -> String {
+    let mut words = format!(
+        "a_y cosβ moved {:.2e} m/s², β {:.2e} rad",
+        h.ay_range_mps2, h.beta_range_rad
+    );
+    if h.wheel_growth > HeldSpec::default().wheel_growth_max {
+        words.push_str(&format!(
+            ", a wheel's slip oscillation grew ×{:.2}",
+            h.wheel_growth
+        ));
+    }
+    words
+}
+
 fn wheel_stop_words(reason: crate::maneuver::StopReason, h: &Held, reported: f64) -> String {
     let wheels = crate::model::WHEELS
         .iter()
@@ -325,8 +340,9 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
                         wheel_stop_words(reason, h, reported)
                     ),
                     None => format!(
-                        "at a flat fold: δ = {:.6} rad (largest steady) does not settle within the hold (a_y cosβ moved {:.2e} m/s², β {:.2e} rad over its window)",
-                        t.delta_rad, h.ay_range_mps2, h.beta_range_rad
+                        "at a flat fold: δ = {:.6} rad (largest steady) does not settle within the hold ({} over its window)",
+                        t.delta_rad,
+                        motion_words(h)
                     ),
                 };
                 notes.push(format!(
@@ -348,8 +364,9 @@ fn judge(run: usize, r: &RunResult, done: &[(Task, Held)]) -> RunCheck {
                     crate::maneuver::stop_sentence(reason, None)
                 ),
                 None => format!(
-                    "δ = {:.6} rad (largest steady) is not steady held: a_y cosβ moved {:.2e} m/s², β {:.2e} rad",
-                    t.delta_rad, h.ay_range_mps2, h.beta_range_rad
+                    "δ = {:.6} rad (largest steady) is not steady held: {}",
+                    t.delta_rad,
+                    motion_words(h)
                 ),
             }),
             Role::Steady => {

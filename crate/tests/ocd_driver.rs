@@ -70,13 +70,15 @@ fn mf52_gggv_default_procedure() {
     assert_close_to(&run("ocd-mf52", &s), 12.668517, 2e-3);
 }
 
-/// LINEAR with its default parameters diverges; the run must end `Failed`, not panic.
+/// LINEAR with its default parameters, integrated as upstream does (the wheel-speed lag,
+/// spec §1.4), diverges; the run must end `Failed`, not panic.
 #[test]
 fn diverging_linear_model_fails_the_run() {
     let mut s = ManeuverSettings {
         dt_s: 0.004,
         ..ManeuverSettings::default()
     };
+    s.integration.lagged_wheel_speeds = true;
     s.speed.wait_s = 0.1;
     let r = run("ocd-linear", &s);
     assert_eq!(r.status, Status::Failed, "{r:?}");

@@ -142,6 +142,8 @@ fn share_links_of_before_the_groups_open_into_them() {
     expected.stop.diverged_accel_mps2 = 100.0;
     expected.ramp.scoring = Scoring::Reference;
     expected.ext_force.ramp_s = 7.0;
+    // Written before the wheel-speed lag went off in the gggv procedure: it opens with it.
+    expected.integration.lagged_wheel_speeds = true;
     assert_eq!(s.maneuver, expected);
     assert_eq!(s.grid.v, Range::new(30.0, 40.0, 2));
     assert!(view.overlay_speeds && view.v_index == 1);
@@ -164,9 +166,11 @@ fn share_links_of_before_the_groups_open_into_them() {
     // (the reference procedure, no step check) with its 0.
     assert_eq!(b.integration.step_tol, 0.05);
     assert_eq!(a.integration.step_tol, 0.0);
-    // Written again, a link is version 5 and opens to the same.
+    // Both with the wheel-speed lag: B's default of then, A's (the reference's) now too.
+    assert!(b.integration.lagged_wheel_speeds && a.integration.lagged_wheel_speeds);
+    // Written again, a link is version 6 and opens to the same.
     let again = share::encode_link(&share::decode_link(v2).unwrap()).unwrap();
-    assert!(again.starts_with("v5="));
+    assert!(again.starts_with("v6="));
     assert_eq!(
         share::decode_link(&again).unwrap(),
         share::decode_link(v2).unwrap()

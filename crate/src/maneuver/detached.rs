@@ -114,6 +114,7 @@ mod tests {
             ay_range_mps2: 0.0,
             beta_range_rad: 0.0,
             yaw_err_radps: 0.0,
+            wheel_growth: 1.0,
             steps: 1,
             stop: None,
             stop_after_raise_s: None,

@@ -42,6 +42,23 @@ pub struct HeldSpec {
     /// a_y = v_x ψ̇, whatever model it is (a state that does not is no steady state, e.g. a
     /// spurious fixed point of a step too long for the model).
     pub yaw_err_radps: f64,
+    /// … and no wheel's slip oscillation grew by more than this over the window
+    /// ([`Held::wheel_growth`]).
+    #[serde(default = "wheel_growth_max")]
+    pub wheel_growth_max: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// A growth of 1.25 between the window's first and last thirds (10 s apart in a 15 s window):
+/// a rate of 0.022 /s. MF52 at v = 10, g̃ = 34.3, a_x = −30, δ = 0.208432 rad (0.5 ms): the
+/// braked inner front wheel's slip oscillates with a range of 3e-6 at 20 s, 1.6e-5 at 60 s,
+/// 1e-3 at 160 s, growing by 0.042 /s, while a_y cosβ moves by 7e-4 over the last 15 s of
+/// 60 s; a little more δ and it ends on a limit cycle, a_y swinging by 5.6 m/s².
+fn wheel_growth_max() -> f64 {
+    1.25
 }
 
 impl Default for HeldSpec {
@@ -56,6 +73,7 @@ impl Default for HeldSpec {
             beta_tol_rad: 5e-4,
             settle_max_s: 60.0,
             yaw_err_radps: 0.01,
+            wheel_growth_max: wheel_growth_max(),
         }
     }
 }
@@ -96,6 +114,14 @@ pub struct Held {
     pub beta_range_rad: f64,
     /// Largest |ψ̇ − a_y / (v cosβ)| over the window [rad/s].
     pub yaw_err_radps: f64,
+    /// How much a wheel's slip oscillation grew over the window: the largest, over the
+    /// wheels, ratio of the slip's range in the last third of the window to its range in the
+    /// first, where the middle third's lies between them and the last is above noise (1e-7);
+    /// 1 where none grew. Near its force peak a wheel's slip mode can lose its damping: the
+    /// oscillation starts far below the tolerances on a_y and β and grows for minutes, so a
+    /// growth beyond [`HeldSpec::wheel_growth_max`] is not steady.
+    #[serde(default = "one")]
+    pub wheel_growth: f64,
     /// Model steps of the test.
     pub steps: u64,
     /// Why the test ended before its window (the wheels locked or spun, the speed was lost,
@@ -163,6 +189,19 @@ struct HeldDriver<'a> {
     peak_ay: f64,
     /// Locked or spinning wheels ([`super::wheels`]).
     wheels: WheelWatch,
+    /// Each wheel's slip range (min, max) in each third of the window.
+    slip_thirds: [[(f64, f64); 4]; 3],
+}
+
+impl HeldDriver<'_> {
+    /// [`Held::wheel_growth`] of the window so far.
+    fn wheel_growth(&self) -> f64 {
+        let [a, b, c] = self.slip_thirds.map(|t| t.map(|(lo, hi)| hi - lo));
+        (0..4)
+            .filter(|&i| c[i] > 1e-7 && a[i] > 0.0 && a[i] <= b[i] && b[i] <= c[i])
+            .map(|i| c[i] / a[i])
+            .fold(1.0, f64::max)
+    }
 }
 
 /// How the test ended: settled, kept its speed, last sample.
@@ -230,6 +269,13 @@ impl<M: VehicleModel> Driver<M> for HeldDriver<'_> {
             self.ay = (self.ay.0.min(o.ay_vf), self.ay.1.max(o.ay_vf));
             self.beta = (self.beta.0.min(beta), self.beta.1.max(beta));
             self.yaw_err = self.yaw_err.max(o.yaw_err_kin);
+            let into = t - (total - self.spec.window_s);
+            let third = ((3.0 * into / self.spec.window_s) as usize).min(2);
+            for (r, k) in self.slip_thirds[third].iter_mut().zip(o.slip) {
+                if k.is_finite() {
+                    *r = (r.0.min(k), r.1.max(k));
+                }
+            }
         }
         if t >= total {
             return end(true, true);
@@ -295,6 +341,7 @@ pub fn held_steering_recorded<M: VehicleModel>(
         yaw_err: 0.0,
         peak_ay: f64::NEG_INFINITY,
         wheels: WheelWatch::default(),
+        slip_thirds: [[(f64::INFINITY, f64::NEG_INFINITY); 4]; 3],
     };
     let mut rec = record.map(|ts| Recorder::new(ts, &plant.model, 0, 0.0));
     let end = drive(&mut plant, &mut d, &cx, rec.as_mut());
@@ -307,13 +354,15 @@ pub fn held_steering_recorded<M: VehicleModel>(
             && end.kept
             && ay_range < spec.ay_tol_mps2
             && beta_range < spec.beta_tol_rad
-            && d.yaw_err < spec.yaw_err_radps,
+            && d.yaw_err < spec.yaw_err_radps
+            && d.wheel_growth() <= spec.wheel_growth_max,
         ay_vf_mps2: last.ay_vf,
         ay_corr_mps2: ay_corr(last.ay_vf, last.q, target.ax_mps2),
         beta_rad: libm::atan(last.q),
         ay_range_mps2: ay_range,
         beta_range_rad: beta_range,
         yaw_err_radps: d.yaw_err,
+        wheel_growth: d.wheel_growth(),
         steps: plant.model_steps,
         stop: end.stop,
         stop_after_raise_s: match (d.start, end.stop_at) {

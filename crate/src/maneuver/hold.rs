@@ -114,6 +114,117 @@ pub(super) const STALL_TOLS: f64 = 0.25;
 /// by a share of that rest; bounding the rest bounds the error.
 pub(super) const ENDPOINT_TOLS: f64 = 10.0;
 
+/// A wheel's slip oscillation (the spread of its second differences, [`SlipWobble`]) below
+/// this is noise [–].
+pub(super) const OSC_FLOOR: f64 = 1e-14;
+/// Blocks between the two values whose ratio tells whether the oscillation grows.
+pub(super) const OSC_LAG_BLOCKS: usize = 4;
+/// That ratio above this is growth: a rate of 0.02 /s at 0.25 s blocks. While some wheel's
+/// oscillation grows, a hold is not steady.
+pub(super) const OSC_GROWTH: f64 = 1.02;
+/// A hold is leaving when a wheel's oscillation grew by [`OSC_GROWTH`] in each of the last
+/// [`OSC_LEAVING_SPANS`] spans of [`OSC_LAG_BLOCKS`] blocks and by this over them (a rate of
+/// 0.044 /s): a growth that lasts. A lightly damped wheel mode that the car's slow settling
+/// sweeps through can swell for seconds and die out again (MF52 v = 30, g̃ = 10,
+/// a_x = −15.7, δ = 0.00153 rad: ×5 over 3 s, then gone; the car holds that δ).
+pub(super) const OSC_LEAVING_GROWTH: f64 = 1.3;
+/// See [`OSC_LEAVING_GROWTH`].
+pub(super) const OSC_LEAVING_SPANS: usize = 6;
+
+/// Each wheel's fast slip oscillation within the hold's blocks, block by block: the standard
+/// deviation of the slip's second differences x_k − 2 x_{k−1} + x_{k−2} within the block.
+/// A slow motion (the car settling or leaving, the speed loop recovering) has nearly constant
+/// second differences within a block, so it does not count; an oscillation of the wheel's
+/// slip mode (tens of Hz) does. Near its force peak a wheel's slip mode can lose its damping
+/// (a Hopf bifurcation of the wheel with the car): the car's block means stay steady for
+/// seconds while the oscillation, far below the tolerances on a_y and β, grows; it ends on a
+/// limit cycle (MF52 at v = 10 m/s, g̃ = 34.3 m/s², a_x = −30 m/s²: steady at δ = 0.205
+/// rad, at 0.224 rad the braked inner front wheel's slip swings between −0.13 and 0.01 after
+/// 30 s, a_y between 5.0 and 10.7 m/s², at 2 ms and at 0.25 ms).
+#[derive(Clone, Copy, Debug)]
+struct SlipWobble {
+    /// Per wheel: the last two samples, and the block's sums of second differences and of
+    /// their squares.
+    last: [[f64; 2]; 4],
+    seen: u8,
+    sum: [f64; 4],
+    sq: [f64; 4],
+    n: u64,
+    /// The last blocks' values per wheel, newest last.
+    rms: [[f64; 4]; OSC_LEAVING_SPANS * OSC_LAG_BLOCKS + 1],
+    blocks: usize,
+}
+
+impl SlipWobble {
+    fn new() -> Self {
+        Self {
+            last: [[0.0; 2]; 4],
+            seen: 0,
+            sum: [0.0; 4],
+            sq: [0.0; 4],
+            n: 0,
+            rms: [[0.0; 4]; OSC_LEAVING_SPANS * OSC_LAG_BLOCKS + 1],
+            blocks: 0,
+        }
+    }
+
+    fn push(&mut self, slip: &[f64; 4]) {
+        for (i, &x) in slip.iter().enumerate() {
+            if self.seen >= 2 {
+                let d2 = x - 2.0 * self.last[i][0] + self.last[i][1];
+                self.sum[i] += d2;
+                self.sq[i] += d2 * d2;
+            }
+            self.last[i] = [x, self.last[i][0]];
+        }
+        if self.seen >= 2 {
+            self.n += 1;
+        } else {
+            self.seen += 1;
+        }
+    }
+
+    /// Ends a block.
+    fn end_block(&mut self) {
+        let n = self.n.max(1) as f64;
+        let rms = std::array::from_fn(|i| {
+            let mean = self.sum[i] / n;
+            (self.sq[i] / n - mean * mean).max(0.0).sqrt()
+        });
+        self.rms.rotate_left(1);
+        self.rms[OSC_LEAVING_SPANS * OSC_LAG_BLOCKS] = rms;
+        self.blocks += 1;
+        (self.sum, self.sq, self.n) = ([0.0; 4], [0.0; 4], 0);
+    }
+
+    /// The value of wheel `i`, `back` blocks before the last.
+    fn at(&self, i: usize, back: usize) -> f64 {
+        self.rms[OSC_LEAVING_SPANS * OSC_LAG_BLOCKS - back][i]
+    }
+
+    /// Some wheel's oscillation grows over the last [`OSC_LAG_BLOCKS`] blocks (unknown
+    /// before as many blocks: growing).
+    fn growing(&self) -> bool {
+        self.blocks <= OSC_LAG_BLOCKS
+            || (0..4).any(|i| {
+                self.at(i, 0) > OSC_FLOOR && self.at(i, 0) > OSC_GROWTH * self.at(i, OSC_LAG_BLOCKS)
+            })
+    }
+
+    /// Some wheel's oscillation grew in each of the last [`OSC_LEAVING_SPANS`] spans and by
+    /// [`OSC_LEAVING_GROWTH`] over them.
+    fn grown(&self) -> bool {
+        let (l, n) = (OSC_LAG_BLOCKS, OSC_LEAVING_SPANS);
+        self.blocks > n * l
+            && (0..4).any(|i| {
+                let r: [f64; OSC_LEAVING_SPANS + 1] = std::array::from_fn(|k| self.at(i, k * l));
+                r[0] > OSC_FLOOR
+                    && r.windows(2).all(|w| w[0] > OSC_GROWTH * w[1])
+                    && r[0] >= OSC_LEAVING_GROWTH * r[n]
+            })
+    }
+}
+
 /// Steady tolerance of a wheel's slip ω r / v_x − 1 per block (its last change and the rest
 /// of its motion): a slip that creeps steadily has no rest and is never steady.
 pub(super) const SLIP_TOL: f64 = 1e-4;
@@ -173,6 +284,8 @@ pub(super) struct Hold<'a> {
     /// Each wheel's slip, for a model that reports wheel speeds.
     t_slip: [Trend; 4],
     e_slip: [Endpoints; 4],
+    /// Each wheel's slip oscillation within the blocks.
+    slip_wobble: SlipWobble,
     /// Locked or spinning wheels.
     wheels: WheelWatch,
     wheel_hold: u64,
@@ -230,6 +343,7 @@ impl<'a> Hold<'a> {
             e_yaw: Endpoints::default(),
             t_slip: [Trend::new(block); 4],
             e_slip: [Endpoints::default(); 4],
+            slip_wobble: SlipWobble::new(),
             wheels: WheelWatch::default(),
             wheel_hold: s.steps(WHEEL_HOLD_S).max(1),
             from_steady,
@@ -370,6 +484,7 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 for (t, x) in self.t_slip.iter_mut().zip(o.slip) {
                     t.push(x);
                 }
+                self.slip_wobble.push(&o.slip);
             }
             if self.t_ay.push(o.ay_vf) {
                 if self.t_ay.ready() {
@@ -384,6 +499,14 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 for (e, t) in self.e_slip.iter_mut().zip(&self.t_slip) {
                     e.push(t.endpoint());
                 }
+                // A wheel's slip oscillation that grows ([`SlipWobble`]).
+                if wheels_known {
+                    self.slip_wobble.end_block();
+                    if self.slip_wobble.grown() {
+                        return done(Verdict::Leaving);
+                    }
+                }
+                let wheels_calm = !wheels_known || !self.slip_wobble.growing();
                 // Each wheel's slip at rest, or decaying to an agreed endpoint.
                 let slip_at_rest = !wheels_known || self.t_slip.iter().all(|t| t.steady(SLIP_TOL));
                 let slip_settles = slip_at_rest
@@ -401,7 +524,12 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                     self.t_ay.steady(h.ay_tol_mps2),
                     self.t_beta.steady(h.beta_tol_rad),
                 );
-                if clean && ay_at_rest && beta_at_rest && slip_at_rest && self.t_yaw.steady(yaw_tol)
+                if clean
+                    && wheels_calm
+                    && ay_at_rest
+                    && beta_at_rest
+                    && slip_at_rest
+                    && self.t_yaw.steady(yaw_tol)
                 {
                     return done(Verdict::Steady);
                 }
@@ -416,6 +544,7 @@ impl<M: VehicleModel> Driver<M> for Hold<'_> {
                 let yaw_ok =
                     self.t_yaw.steady(yaw_tol) || self.e_yaw.agreed(&self.t_yaw, yaw_tol).is_some();
                 if clean
+                    && wheels_calm
                     && yaw_ok
                     && slip_settles
                     && (ay_at_rest || ay_end.is_some())

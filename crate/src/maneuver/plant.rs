@@ -163,6 +163,7 @@ impl<M: VehicleModel> Plant<M> {
             wheel_speed_radps: [wf, wf, wr, wr],
         });
         model.set_friction_scale(target.mu);
+        model.set_wheel_speed_lag(s.integration.lagged_wheel_speeds);
         let mass = model.mass_kg();
         let n_mean = s.steps(s.settle.mean_window_s).max(1);
         let wait_ext = s.steps(s.ext_force.wait_s);

@@ -267,6 +267,7 @@ impl Default for ManeuverSettings {
             integration: IntegrationSettings {
                 substep_margin: 1.0 / 3.0,
                 step_tol: 0.0125,
+                lagged_wheel_speeds: false,
             },
             ..r
         }
@@ -354,6 +355,7 @@ impl ManeuverSettings {
             integration: IntegrationSettings {
                 substep_margin: 0.0,
                 step_tol: 0.0,
+                lagged_wheel_speeds: true,
             },
         }
     }

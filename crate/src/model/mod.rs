@@ -142,6 +142,14 @@ pub trait VehicleModel: Clone {
     /// ignores it: a model without a notion of friction gives the same limit for every μ, so
     /// a model that should honour a μ sweep must implement it.
     fn set_friction_scale(&mut self, _mu: f64) {}
+    /// Whether each evaluation of the model's right-hand side may see the wheel speeds of the
+    /// evaluation before it (`true`, upstream's order of evaluation, the model as specified)
+    /// or must see those of the state it evaluates (`false`: the same equations without the
+    /// one-stage lag, so the step converges to the model's continuous motion at the integrator's
+    /// order). The driver calls it once per run with
+    /// `maneuver.integration.lagged_wheel_speeds`. The default ignores it: a model without
+    /// such a lag.
+    fn set_wheel_speed_lag(&mut self, _lagged: bool) {}
     /// Sets the inputs for the following steps (zero-order hold).
     fn set_inputs(&mut self, inputs: &Inputs);
     /// Advances the model by `dt_s` seconds (one step of its integrator).

@@ -76,8 +76,9 @@ mod tests {
         Setup::from_text("{}", "defaults", Some(model), None).unwrap()
     }
 
-    /// The QSS run is timed where it runs long enough; ocd-linear, whose run diverges at once,
-    /// is timed over plain steps, which stay finite at 0.1 ms where its setup's 2 ms diverges.
+    /// The QSS run is timed where it runs long enough; ocd-linear integrated with upstream's
+    /// wheel-speed lag, whose run diverges at once, is timed over plain steps, which stay
+    /// finite at 0.1 ms where its setup's 2 ms diverges.
     #[test]
     fn each_model_is_timed_over_finite_steps() {
         let start = Instant::now();
@@ -87,7 +88,8 @@ mod tests {
             steps >= 1000 && us.is_finite() && us > 0.0,
             "{us} µs, {steps} steps"
         );
-        let linear = setup("ocd-linear");
+        let mut linear = setup("ocd-linear");
+        linear.maneuver.integration.lagged_wheel_speeds = true;
         let (us, steps) = us_per_step(&linear, clock).unwrap();
         assert!(steps < 1000 && us.is_finite(), "{us} µs, {steps} steps");
         let model = PreparedModel::new(&linear).unwrap();

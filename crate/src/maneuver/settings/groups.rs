@@ -335,6 +335,16 @@ settings_group! {
         /// and 0.5 ms). 0 turns the check off (the reference's fixed step).
         #[field("Step check: more substeps above the error", "–", old = "step_tol")]
         pub step_tol: f64,
+        /// Each evaluation of the model sees the wheel speeds of the evaluation before it, as
+        /// upstream's double-track model does (spec §1.4: the reference procedure's). gggv
+        /// off: each stage sees its own, so the step converges to the model's continuous
+        /// motion. The lag is an O(h) error that feeds energy into a wheel's slip mode; where
+        /// a wheel sits near its force peak (low speed, high load) it makes the wheel
+        /// oscillate at steering angles the car holds, and the limit depend on the step (MF52
+        /// v = 10, g̃ = 34.3, a_x = −30: with it 7.19 m/s² at 2 ms, without it 9.41 at 2 ms
+        /// and 9.30 at 0.5 ms before the holds saw the wheel's own oscillation).
+        #[field("Dynamics sees the previous stage's wheel speeds (upstream)", "")]
+        pub lagged_wheel_speeds: bool,
     }
 }
 

@@ -127,6 +127,7 @@ trait DynOcd: std::fmt::Debug + Send + Sync {
     fn rolling_radii_m(&self) -> (f64, f64);
     fn reset(&mut self, initial: &InitialState);
     fn set_friction_scale(&mut self, mu: f64);
+    fn set_wheel_speed_lag(&mut self, lagged: bool);
     fn set_inputs(&mut self, inputs: &Inputs);
     fn step(&mut self, dt_s: f64);
     fn stable_step_s(&mut self) -> f64;
@@ -181,6 +182,9 @@ impl<T: TireModel, A: AeroModel> DynOcd for Ocd<T, A> {
     }
     fn set_friction_scale(&mut self, mu: f64) {
         VehicleModel::set_friction_scale(self, mu)
+    }
+    fn set_wheel_speed_lag(&mut self, lagged: bool) {
+        VehicleModel::set_wheel_speed_lag(self, lagged)
     }
     fn set_inputs(&mut self, inputs: &Inputs) {
         VehicleModel::set_inputs(self, inputs)
@@ -340,6 +344,10 @@ impl VehicleModel for OcdModel {
     /// As [`Ocd`]'s: μ becomes λ on the tires of [`OcdModel::friction_axles`].
     fn set_friction_scale(&mut self, mu: f64) {
         self.0.set_friction_scale(mu)
+    }
+
+    fn set_wheel_speed_lag(&mut self, lagged: bool) {
+        self.0.set_wheel_speed_lag(lagged)
     }
 
     fn set_inputs(&mut self, inputs: &Inputs) {

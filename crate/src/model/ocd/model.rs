@@ -37,6 +37,9 @@ pub struct Ocd<T: TireModel, A: AeroModel> {
     x: State,
     /// Ω^lag: the wheel speeds of the previous evaluation (spec §1.4).
     omega_lag: [f64; 4],
+    /// Whether the vehicle dynamics sees Ω^lag (the spec's order, the default) or the ω of
+    /// the state it evaluates ([`VehicleModel::set_wheel_speed_lag`]).
+    lagged: bool,
     steering_request_rad: f64,
     wheel_torque_nm: [f64; 4],
     external: ExternalInfluences,
@@ -79,6 +82,7 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
             params: params.clone(),
             x: State::zeros(),
             omega_lag: [0.0; 4],
+            lagged: true,
             steering_request_rad: 0.0,
             wheel_torque_nm: [0.0; 4],
             external: ExternalInfluences::default(),
@@ -198,6 +202,7 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
     /// and the report.
     fn parts(&mut self) -> (Parts<'_, T, A>, &mut State, &mut [f64; 4], &mut Report) {
         let parts = Parts {
+            lagged: self.lagged,
             dynamics: &self.dynamics,
             drivetrain: &self.drivetrain,
             steering: &self.steering,
@@ -211,6 +216,8 @@ impl<T: TireModel, A: AeroModel> Ocd<T, A> {
 
 /// The parts of the model one right-hand-side evaluation reads (spec §1.4).
 struct Parts<'a, T: TireModel, A: AeroModel> {
+    /// Whether the vehicle dynamics sees Ω^lag or the stage's own ω.
+    lagged: bool,
     dynamics: &'a DoubleTrack<T, A>,
     drivetrain: &'a WheelTorqueDrivetrain,
     steering: &'a Pt1Steering,
@@ -229,17 +236,17 @@ impl<T: TireModel, A: AeroModel> Parts<'_, T, A> {
         let delta = s[DELTA];
         dx[DELTA] = self.steering.derivative(delta, self.request);
         let wheel_angle = self.steering.front_wheel_angle(delta);
-        // 3. Vehicle dynamics with the lagged wheel speeds.
+        // 3. Vehicle dynamics with the lagged wheel speeds (or the stage's own).
+        let omega = [s[OMEGA], s[OMEGA + 1], s[OMEGA + 2], s[OMEGA + 3]];
         self.dynamics.eval(
             s,
             wheel_angle,
-            omega_lag,
+            if self.lagged { omega_lag } else { &omega },
             self.external,
             &mut dx,
             &mut report.dynamics,
         );
         // 4. Drivetrain with the current ω, then Ω^lag ← ω.
-        let omega = [s[OMEGA], s[OMEGA + 1], s[OMEGA + 2], s[OMEGA + 3]];
         let d_omega =
             self.drivetrain
                 .derivative(&omega, self.torque, &report.dynamics.load_torque_nm);
@@ -270,6 +277,19 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
         let mut ext = *self.external();
         ext.lambda_mue = self.friction_axles().wheel_scales(mu);
         self.set_external(&ext);
+    }
+
+    /// Without the lag every stage's vehicle dynamics sees the stage's own ω: the spec's
+    /// equations (§3, §4) evaluated in a consistent order, so a step of size h differs from
+    /// the continuous motion by O(h⁵) instead of the lag's O(h). MF52 at v = 10 m/s,
+    /// g̃ = 34.3 m/s², a_x = −30 m/s², δ = 0.205 rad held from straight running: with the
+    /// lag at 2 ms (substeps of a third of the stable step) the braked inner front wheel's
+    /// slip oscillates and a_y swings by 5.6 m/s²; without it the car holds
+    /// a_y cosβ = 6.078838 at 2 ms and 6.078837 at 0.25 ms in substeps of 1/50 of the
+    /// stable step, and both start to oscillate at δ = 0.21 (the wheel mode's own
+    /// instability at its force peak).
+    fn set_wheel_speed_lag(&mut self, lagged: bool) {
+        self.lagged = lagged;
     }
 
     fn signal_names(&self) -> &'static [&'static str] {
@@ -353,9 +373,10 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
     /// wheel's load F_z and speed v (relaxation T_x = 0.3 m / clamp(v, 10, 100), target slip
     /// (r ω − v)/max(3, v), slip stiffness K = ∂F_x/∂κ at κ = 0), each wheel is a damped
     /// oscillator λ² + 2σλ + ω₀² = 0 with σ = 1/(2 T_x) and
-    /// ω₀² = r² K / (I T_x max(3, v)). The one-evaluation lag of the wheel speeds (spec §1.4)
-    /// feeds energy into it: with it the 6-stage step of size h grows the oscillation by about
-    /// 0.17 h ω₀² per second, so it is stable for h < 6 σ / ω₀² (measured on MF52 at
+    /// ω₀² = r² K / (I T_x max(3, v)). The one-evaluation lag of the wheel speeds (spec §1.4,
+    /// where the model runs with it: the reference procedure) feeds energy into it: with it
+    /// the 6-stage step of size h grows the oscillation by about 0.17 h ω₀² per second, so it
+    /// is stable for h < 6 σ / ω₀² (measured on MF52 at
     /// v = 10…40 m/s, g̃ = 9.81…34.3 m/s²: stable at 1 ms and unstable at 2 ms at v = 10,
     /// g̃ = 34.3, where ω₀ = 250 rad/s and σ = 17 s⁻¹; stable at 2 ms and unstable at 4 ms
     /// at v = 20, g̃ = 34.3). Overdamped wheels (σ > ω₀) are far inside the stable region at
@@ -364,7 +385,8 @@ impl<T: TireModel, A: AeroModel> VehicleModel for Ocd<T, A> {
     /// v = 7, g̃ = 14.7, a_x = −10, δ = 0.2695 rad held from straight running, substeps of a
     /// third of the estimate let the braked inner front wheel's slip oscillate, growing from
     /// about 18 s on (a_y cosβ swinging ±0.7 m/s² by 40 s), while 0.7/3 and 1/6 of it, and
-    /// 0.5 ms steps, hold a_y cosβ = 3.9327 m/s² to within 1e-4.
+    /// 0.5 ms steps, hold a_y cosβ = 3.9327 m/s² to within 1e-4. Without the lag (the gggv
+    /// procedure) the same rule applies: it is the more cautious there.
     fn stable_step_s(&mut self) -> f64 {
         let d = &self.report.dynamics;
         let (fz, v_x, lambda) = (d.fz_n, d.v_x_mps, self.external.lambda_mue);
