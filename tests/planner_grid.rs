@@ -252,6 +252,53 @@ fn at_low_speed_the_limit_is_the_steering_limit_the_car_holds() {
     }
 }
 
+/// A wheel at its force peak at low speed and high load: MF52 at v = 10, g̃ = 34.3,
+/// a_x = −30. As the turn tightens, the braked inner front wheel's slip mode loses its damping
+/// (a Hopf bifurcation of the wheel with the car) and the car no longer holds its turn: the
+/// slip ends on a limit cycle, a_y swinging by metres per second squared. Held from straight
+/// running at 0.5 ms in substeps of a tenth of the stable step, the reported largest steady
+/// δ is steady, with no growing wheel oscillation, within 1 % of the reported a_y cosβ; 5 %
+/// more δ ends on the limit cycle. With upstream's wheel-speed lag (spec §1.4) at 2 ms, 2 %
+/// less δ than the limit's already oscillates: that is the lag's, an O(h) error of the step.
+#[test]
+fn a_wheel_at_its_force_peak_ends_the_turn_by_its_own_oscillation() {
+    let t = target(10.0, 34.3, -30.0);
+    let (r, _) = sweep::run_single(&mf52(), &t).unwrap();
+    assert_eq!(r.status, Status::Oversteer, "{r:?}");
+    let limit = r.limit.as_ref().expect("a limit");
+    let lo = limit
+        .bracket_rad
+        .and_then(|b| b[0])
+        .expect("a largest steady δ");
+    let reported = r.ay_vf_mps2.unwrap();
+    let mut fine = mf52();
+    fine.maneuver.dt_s = 0.0005;
+    fine.maneuver.integration.substep_margin = 0.1;
+    let model = OcdModel::builtin("ocd-mf52").unwrap();
+    let spec = HeldSpec::default();
+    let held = |s: &Setup, delta: f64| {
+        let h = held_steering(&model, &t, &s.maneuver, &s.drive, &spec, delta);
+        eprintln!(
+            "δ {delta:.6}: steady {} a_y cosβ {:.4} moved {:.2e}, wheel growth {:.3}",
+            h.steady, h.ay_vf_mps2, h.ay_range_mps2, h.wheel_growth
+        );
+        h
+    };
+    let below = held(&fine, lo);
+    assert!(below.steady && below.stop.is_none(), "{below:?}");
+    assert!(
+        (below.ay_vf_mps2 / reported - 1.0).abs() < 0.01,
+        "held {} reported {reported}",
+        below.ay_vf_mps2
+    );
+    let above = held(&fine, 1.05 * limit.delta_rad);
+    assert!(!above.steady && above.ay_range_mps2 > 1.0, "{above:?}");
+    let mut lagged = mf52();
+    lagged.maneuver.integration.lagged_wheel_speeds = true;
+    let h = held(&lagged, 0.98 * lo);
+    assert!(!h.steady && h.ay_range_mps2 > 1.0, "{h:?}");
+}
+
 /// Near a flat fold the largest steady δ converges more slowly than verify's 60 s hold:
 /// MF52 v = 80, g̃ = 4.9, a_x = −12 (δ ≈ 2e-4 rad) moves more than the tolerances over the
 /// last 15 s of 60 s, and held 300 s from straight running it is steady, within 1 % of the

@@ -134,7 +134,11 @@ const STEP_RETRY_SHARE: f64 = 0.1;
 const RETRY_STEPS: u32 = 2;
 /// A car that leaves calm under the step while a_y cosβ has moved less than this from the
 /// test's start [m/s²] was not disturbed by the step's turn (e.g. driven wheels that spin up
-/// and grip in turn): it settles again, and the settle check names its limit.
+/// and grip in turn): it settles again, and the settle check names its limit. The settle's
+/// longest wait counts from the first such restart, and once it has passed the check runs
+/// even where the car looks settled for a moment: MF52 at v = 10, g̃ = 24.5, a_x = 16 passes
+/// the settle test for a sample every 50 ms while its rear slip swings between 0.014 and 0.055
+/// (a_x between −9.3 and 3.1 m/s²), and settle and step test took turns until the time limit.
 const STEP_TURN_MPS2: f64 = 0.5;
 
 /// How the run's phases ended (built once per run, so its size does not matter).
@@ -190,6 +194,8 @@ pub(super) struct Sequence<'a, M> {
     /// The gain test's step [rad] and how often it was made smaller.
     step: f64,
     step_retries: u32,
+    /// The sample of the first restart of the gain test from a car that left calm.
+    restart_since: Option<u64>,
     /// The settled plant the gain test started from.
     gain_start: Option<Saved<M>>,
     n_mean: u64,
@@ -209,6 +215,7 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
             retried: false,
             step: s.gain_test.delta_rad,
             step_retries: 0,
+            restart_since: None,
             gain_start: None,
             n_mean,
         }
@@ -282,12 +289,15 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
         o: &Observation,
         plant: &mut Plant<M>,
     ) -> Option<Control<End<M>>> {
-        if o.settled {
+        let waited =
+            self.s.settle.max_s > 0.0 && o.i >= since.max(plant.c.full_ext) + self.n.settle_max;
+        if o.settled && !(waited && self.restart_since.is_some()) {
             self.gain_start = Some(plant.save());
             self.stage = Stage::Gain(GainTest::new(Signals::of(o), self.n_mean, self.step));
             return None;
         }
-        if self.s.settle.max_s > 0.0 && o.i >= since.max(plant.c.full_ext) + self.n.settle_max {
+        if waited {
+            self.restart_since = None;
             plant.freeze_torque(Some(self.torque_mean));
             self.stage = Stage::Check(Check {
                 start: o.i,
@@ -364,7 +374,8 @@ impl<'a, M: VehicleModel> Sequence<'a, M> {
         match g.sample(Signals::of(o), s, &n) {
             GainStep::Steer(d) => Some(Control::Steer(d)),
             GainStep::Restart if g.response(&Signals::of(o)) < STEP_TURN_MPS2 => {
-                self.stage = Stage::Settle { since: o.i };
+                let since = *self.restart_since.get_or_insert(o.i);
+                self.stage = Stage::Settle { since };
                 Some(Control::Steer(0.0))
             }
             GainStep::Restart | GainStep::Diverges => match self.gain_start.take() {
