@@ -22,7 +22,8 @@
 //! `maneuver.search.fold_max_share` went from 0.04 to 0.08, `v5=` links `v4=` links written
 //! after `maneuver.integration.step_tol` went from 0.05 to 0.0125 (the gggv procedure's),
 //! `v6=` links `v5=` links written after `maneuver.integration.lagged_wheel_speeds` went
-//! from on to off (the gggv procedure's).
+//! from on to off (the gggv procedure's), `v7=` links `v6=` links written after
+//! `maneuver.integration.substep_margin` went from 1/3 to 1 (the gggv procedure's).
 
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 use base64::Engine as _;
@@ -37,7 +38,7 @@ use crate::setup::{Setup, OCD_FILE};
 
 /// The share-link format version this build writes (grouped manoeuvre keys, compressed),
 /// and the newest it reads.
-pub const VERSION: u32 = 6;
+pub const VERSION: u32 = 7;
 
 /// Manoeuvre defaults that changed since an older link version: (the newest link version
 /// written with the old default, the procedure whose default it was or `None` for both,
@@ -64,6 +65,13 @@ pub const OLD_DEFAULTS: &[(u32, Option<Procedure>, &str, &str, OldDefault)] = &[
         "integration",
         "lagged_wheel_speeds",
         OldDefault::Switch(true),
+    ),
+    (
+        6,
+        Some(Procedure::Gggv),
+        "integration",
+        "substep_margin",
+        OldDefault::Number(1.0 / 3.0),
     ),
 ];
 
@@ -235,7 +243,7 @@ pub fn encode(setup: &Setup, view: &View) -> Result<String> {
     })
 }
 
-/// The fragment (without `#`) of a whole [`Link`]: `v6=` and the compressed JSON.
+/// The fragment (without `#`) of a whole [`Link`]: `v7=` and the compressed JSON.
 pub fn encode_link(link: &Link) -> Result<String> {
     let mut out = payload(&link.setup)?;
     if link.view != View::default() {
@@ -395,7 +403,7 @@ mod tests {
     fn default_setup_gives_a_short_link_that_round_trips() {
         let s = Setup::default();
         let link = encode(&s, &View::default()).unwrap();
-        assert!(link.starts_with("v6=") && link.len() < 90, "{link}");
+        assert!(link.starts_with("v7=") && link.len() < 90, "{link}");
         assert_eq!(decode(&link).unwrap(), (s, View::default()));
     }
 
@@ -405,7 +413,7 @@ mod tests {
         assert_eq!(s.maneuver.search.fold_max_share, 0.08);
         let link = encode(&s, &View::default()).unwrap();
         // The same payload as a version-3 link: written when the default was 0.04.
-        let old = link.replacen("v6=", "v3=", 1);
+        let old = link.replacen("v7=", "v3=", 1);
         let (opened, _) = decode(&old).unwrap();
         assert_eq!(opened.maneuver.search.fold_max_share, 0.04);
         assert_eq!(opened.maneuver.integration.step_tol, 0.05);
@@ -414,9 +422,10 @@ mod tests {
         given.maneuver.search.fold_max_share = 0.06;
         given.maneuver.integration.step_tol = 0.02;
         given.maneuver.integration.lagged_wheel_speeds = true;
+        given.maneuver.integration.substep_margin = 0.5;
         let old = encode(&given, &View::default())
             .unwrap()
-            .replacen("v6=", "v3=", 1);
+            .replacen("v7=", "v3=", 1);
         assert_eq!(decode(&old).unwrap().0, given);
         let again = encode(&opened, &View::default()).unwrap();
         assert_eq!(decode(&again).unwrap().0, opened);
@@ -428,7 +437,7 @@ mod tests {
         assert_eq!(s.maneuver.integration.step_tol, 0.0125);
         let v4 = encode(&s, &View::default())
             .unwrap()
-            .replacen("v6=", "v4=", 1);
+            .replacen("v7=", "v4=", 1);
         let (opened, _) = decode(&v4).unwrap();
         assert_eq!(opened.maneuver.integration.step_tol, 0.05);
         assert!(opened.maneuver.integration.lagged_wheel_speeds);
@@ -438,17 +447,25 @@ mod tests {
         assert!(!s.maneuver.integration.lagged_wheel_speeds);
         let v5 = encode(&s, &View::default())
             .unwrap()
-            .replacen("v6=", "v5=", 1);
+            .replacen("v7=", "v5=", 1);
         let (opened, _) = decode(&v5).unwrap();
         assert!(opened.maneuver.integration.lagged_wheel_speeds);
         assert_eq!(opened.maneuver.integration.step_tol, 0.0125);
+        // A version-6 link: without the lag, with the substeps of then (1/3).
+        assert_eq!(s.maneuver.integration.substep_margin, 1.0);
+        let v6 = encode(&s, &View::default())
+            .unwrap()
+            .replacen("v7=", "v6=", 1);
+        let (opened, _) = decode(&v6).unwrap();
+        assert!(!opened.maneuver.integration.lagged_wheel_speeds);
+        assert_eq!(opened.maneuver.integration.substep_margin, 1.0 / 3.0);
         // The reference procedure's step check was off before and is off now.
         let mut r = Setup::default();
         r.maneuver = ManeuverSettings::preset(Procedure::Reference, r.maneuver.dt_s);
         assert_eq!(r.maneuver.integration.step_tol, 0.0);
         let v4 = encode(&r, &View::default())
             .unwrap()
-            .replacen("v6=", "v4=", 1);
+            .replacen("v7=", "v4=", 1);
         assert_eq!(decode(&v4).unwrap().0, r);
     }
 
@@ -501,7 +518,7 @@ mod tests {
         s.ocd.set = car.to_json_map().into_iter().collect();
         s.grid.v = Range::new(30.0, 50.0, 2);
         let link = encode(&s, &View::default()).unwrap();
-        assert!(link.starts_with("v6=") && link.len() < 300, "{link}");
+        assert!(link.starts_with("v7=") && link.len() < 300, "{link}");
         let (back, _) = decode(&link).unwrap();
         assert_eq!(back, s);
         assert_eq!(back.ocd_params().unwrap(), car);
@@ -545,7 +562,7 @@ mod tests {
             compare: Some(a.clone()),
         };
         let text = encode_link(&link).unwrap();
-        assert!(text.starts_with("v6="), "{text}");
+        assert!(text.starts_with("v7="), "{text}");
         assert_eq!(decode_link(&text).unwrap(), link);
         // A bad pinned setup is named as such.
         let json = r#"{"model":"validation","compare":{"validation":{"mass_kg":-1}}}"#;

@@ -168,9 +168,9 @@ fn share_links_of_before_the_groups_open_into_them() {
     assert_eq!(a.integration.step_tol, 0.0);
     // Both with the wheel-speed lag: B's default of then, A's (the reference's) now too.
     assert!(b.integration.lagged_wheel_speeds && a.integration.lagged_wheel_speeds);
-    // Written again, a link is version 6 and opens to the same.
+    // Written again, a link is version 7 and opens to the same.
     let again = share::encode_link(&share::decode_link(v2).unwrap()).unwrap();
-    assert!(again.starts_with("v6="));
+    assert!(again.starts_with("v7="));
     assert_eq!(
         share::decode_link(&again).unwrap(),
         share::decode_link(v2).unwrap()

@@ -119,7 +119,7 @@ test('the default sweep runs with threads and its CSV is byte-identical to the C
       return n;
     });
     assert.ok(inked > 5000, `only ${inked} inked pixels`);
-    assert.ok((await page.evaluate(() => location.hash)).startsWith('#v6='));
+    assert.ok((await page.evaluate(() => location.hash)).startsWith('#v7='));
     // Each chart downloads as SVG and PNG.
     for (const card of ['card-gg', 'card-kappa', 'card-3d']) {
       const [svg] = await Promise.all([page.waitForEvent('download'), page.click(`#${card} .svg`)]);
@@ -231,7 +231,7 @@ test('an edited setup round-trips through its share link in a fresh browser', as
       await waitState(page, ['done']);
       csv = await download(page, 'download-csv');
       link = page.url();
-      assert.match(link, /#v6=/);
+      assert.match(link, /#v7=/);
       assert.equal(csv, cliCsvFromJson(await download(page, 'download-json')));
       assert.match(csv.split('\n')[1], /^10,25,-30,/);
       assert.deepEqual(b.errors, []);
@@ -254,7 +254,7 @@ test('an edited setup round-trips through its share link in a fresh browser', as
 test('a malformed or future-version link says what is wrong and falls back to the defaults', async () => {
   const b = await browser();
   try {
-    for (const [hash, words] of [['#v1=%%%garbage', /not valid base64/], ['#v7=e30', /newer gggv/], ['#hello', /expected '#v1=/]]) {
+    for (const [hash, words] of [['#v1=%%%garbage', /not valid base64/], ['#v9=e30', /newer gggv/], ['#hello', /expected '#v1=/]]) {
       const page = await open(b.ctx, `${isolated}/index.html${hash}`);
       const text = await page.textContent('#message');
       assert.match(text, /could not be opened/);
@@ -724,7 +724,7 @@ test('an own car file runs as `--model FILE.json`, its gggv.json alone reproduce
     assert.equal(csv, cliCsv(['--config', config]), 'the page\'s gggv.json carries the whole car');
     // The link holds the car as its one difference from the built-in MF52 set: short.
     hash = await page.evaluate(() => location.hash);
-    assert.match(hash, /^#v6=/);
+    assert.match(hash, /^#v7=/);
     assert.ok(hash.length < 400, `${hash.length} characters`);
     // A chart's download is named by its title, the model and the setup.
     const [png] = await Promise.all([page.waitForEvent('download'), page.click('#card-gg .png')]);
@@ -823,7 +823,7 @@ test('A/B: pin, change the mass, run: both envelopes, the difference view (the t
     assert.match(svg.suggestedFilename(), /^a_y,max\(B\) − a_y,max\(A\) at g̃ = 9\.81 m-s² - ocd-mf52 - v 30…50×2, ax -9…7×3, gz 9\.81 - setup [0-9a-f]{8}\.svg$/, svg.suggestedFilename());
     assert.match(fs.readFileSync(await svg.path(), 'utf8'), /^<svg[^>]*width="900"[\s\S]*Δa_y,max = B − A/);
     hash = await page.evaluate(() => location.hash);
-    assert.match(hash, /^#v6=/);
+    assert.match(hash, /^#v7=/);
     assert.deepEqual(b.errors, []);
   } finally {
     await b.close();

@@ -265,7 +265,7 @@ impl Default for ManeuverSettings {
                 ..r.search
             },
             integration: IntegrationSettings {
-                substep_margin: 1.0 / 3.0,
+                substep_margin: 1.0,
                 step_tol: 0.0125,
                 lagged_wheel_speeds: false,
             },

@@ -322,7 +322,8 @@ settings_group! {
         /// Each control period `dt_s` is integrated in equal substeps no longer than this share
         /// of the step the model reports as the longest stable one in its current state
         /// (`VehicleModel::stable_step_s`; the double-track model's wheel-spin/slip loop under
-        /// high load at low speed). gggv 1/3; 0 turns substeps off (the reference's fixed
+        /// high load at low speed). gggv 1 (1/3 while the dynamics saw the lagged wheel speeds); 0
+        /// turns substeps off (the reference's fixed
         /// step).
         #[field("Substeps: share of the model's stable step", "–", old = "substep_margin")]
         pub substep_margin: f64,
